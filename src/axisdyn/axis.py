@@ -1,0 +1,196 @@
+"""Layer 3: the axis model — load → guides → ball screw → gear stages → motor.
+
+For every sample the model solves the chain from the load back to the motor: the axial force with
+the guides' friction (implicit in the screw torque, eq. 26), then each stage's input effort for the
+direction in which power flows through it, adding the inertia of every shaft on the way (eqs. 17,
+27). Everything is vectorised over the samples; the torque law (33) is read off the same chain with
+the regimes held fixed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from axisdyn.components.ballscrew import BallScrew
+from axisdyn.components.guides import LinearGuides
+from axisdyn.components.load import AxisLoad, LoadForces
+from axisdyn.components.motor import Motor
+from axisdyn.components.stage import BACKDRIVEN, DRIVING, LOCKED, REST, Stage
+from axisdyn.errors import ParameterError
+from axisdyn.formulas.guides import guide_reactions, guided_axial_force, guided_axial_force_on_branch
+from axisdyn.result import AxisResult, ChainSolution, StageSeries
+from axisdyn.trajectory.task import MotionSamples
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Regimes:
+    """The discrete state that fixes the chain's affine law: guide friction branch and each stage's power flow."""
+
+    guide_branch: NDArray[np.int8]
+    power_flow: tuple[NDArray[np.int8], ...]
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A translating axis driven through a ball screw and optional gear stages.
+
+    Parameters
+    ----------
+    load : AxisLoad
+        What the carriage must be given (:class:`~axisdyn.components.load.AxialLoad`, or a robot).
+    guides : LinearGuides
+    screw : BallScrew
+    gears : tuple of Stage
+        Stages from the screw's rotating member to the motor (worm gear, gearbox, coupling).
+    motor : Motor
+    """
+
+    load: AxisLoad
+    guides: LinearGuides
+    screw: BallScrew
+    gears: tuple[Stage, ...] = ()
+    motor: Motor = field(default_factory=Motor)
+
+    def __post_init__(self) -> None:
+        for s in (+1, -1):
+            slope = self.guides.friction * abs(self.screw.effort_factor(s)) / self.guides.lever_arm
+            if slope >= 1.0:
+                raise ParameterError(
+                    "guides.lever_arm",
+                    f"the guides jam: friction·(screw torque per force)/lever_arm = {slope:.4g} ≥ 1 "
+                    "(friction grows faster than the force that overcomes it)",
+                )
+
+    @property
+    def stages(self) -> tuple[Stage, ...]:
+        return (self.screw, *self.gears)
+
+    @property
+    def shaft_ratios(self) -> tuple[float, ...]:
+        """Motion of each stage's input shaft per metre of carriage travel, [rad/m]."""
+        out, r = [], 1.0
+        for st in self.stages:
+            r *= st.ratio
+            out.append(r)
+        return tuple(out)
+
+    @property
+    def transmission_ratio(self) -> float:
+        """i_T, motor angle per metre of travel, [rad/m] (eq. 19: 4π² r_2m/(p_2M p_p) for the paper)."""
+        return self.shaft_ratios[-1]
+
+    @property
+    def shaft_inertias(self) -> tuple[float, ...]:
+        """Inertia on each stage's input shaft (its own input side + the next stage's output side, or the
+        rotor), [kg·m²]."""
+        st = self.stages
+        return tuple(
+            st[k].inertia_in + (st[k + 1].inertia_out if k + 1 < len(st) else self.motor.rotor_inertia)
+            for k in range(len(st))
+        )
+
+    @property
+    def reflected_mass(self) -> float:
+        """m_eq = m + Σ J_k r_k², the frictionless mass seen along the axis, [kg] (needs a constant mass)."""
+        mass = getattr(self.load, "mass", None)
+        if mass is None:
+            raise AttributeError("reflected_mass needs a load with a constant mass")
+        return float(mass) + sum(j * r**2 for j, r in zip(self.shaft_inertias, self.shaft_ratios, strict=True))
+
+    def simulate(self, motion: MotionSamples) -> AxisResult:
+        """Solve the chain on every sample of ``motion`` and read off the affine torque law per sample."""
+        lf = self.load.forces(motion)
+        sol = self._chain(lf, motion.q, motion.qd, motion.qdd, motion.direction, forced=None)
+        regimes = Regimes(sol.guide_branch, tuple(s.power_flow for s in sol.stages))
+        # Eq. (33): with the regimes fixed the chain is affine in q̈; evaluate it at q̈ = 0 and 1.
+        static_q = lf.axial - lf.axial_per_qdd * motion.qdd
+        zero, one = np.zeros_like(motion.qdd), np.ones_like(motion.qdd)
+        lf0 = LoadForces(static_q, lf.axial_per_qdd, lf.transverse, lf.moment)
+        lf1 = LoadForces(static_q + lf.axial_per_qdd, lf.axial_per_qdd, lf.transverse, lf.moment)
+        b = self._chain(lf0, motion.q, zero, zero, motion.direction, forced=regimes).motor_torque
+        a = self._chain(lf1, motion.q, zero, one, motion.direction, forced=regimes).motor_torque - b
+        return AxisResult(axis=self, motion=motion, chain=sol, law_dynamic=a, law_static=b)
+
+    def _chain(
+        self,
+        lf: LoadForces,
+        q: FloatArray,
+        qd: FloatArray,
+        qdd: FloatArray,
+        direction: FloatArray,
+        forced: Regimes | None,
+    ) -> ChainSolution:
+        moving = direction != 0
+        # at rest, friction resists the motion the load would cause if the drive let go
+        d = np.where(moving, direction, -np.sign(lf.axial))
+        g, sc = self.guides, self.screw
+        k_plus, k_minus = sc.effort_factor(+1), sc.effort_factor(-1)
+        if forced is None:
+            force, k_used, branch = guided_axial_force(
+                lf.axial, d, g.friction, g.lever_arm, k_plus, k_minus, lf.moment, lf.transverse
+            )
+            # at rest friction can only help hold: it never reverses the force needed
+            force = np.where(moving | (force * lf.axial > 0), force, 0.0)
+        else:
+            branch = forced.guide_branch
+            k_used = np.where(forced.power_flow[0] > 0, k_plus, k_minus)
+            force = guided_axial_force_on_branch(
+                lf.axial, d, g.friction, g.lever_arm, k_used, lf.moment, lf.transverse, branch
+            )
+        n_up, n_lo = guide_reactions(lf.moment + k_used * force, lf.transverse, g.lever_arm)
+
+        series: list[StageSeries] = []
+        effort = force
+        x, v, a = np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(qdd, dtype=float)
+        for k, (st, inertia) in enumerate(zip(self.stages, self.shaft_inertias, strict=True)):
+            if forced is None:
+                s = np.where(effort * d >= 0, 1, -1).astype(np.int8)
+            else:
+                s = forced.power_flow[k]
+            factor = np.where(s > 0, st.effort_factor(+1), st.effort_factor(-1))
+            effort_in = factor * effort
+            locked = (s < 0) & (factor <= 0) & (effort != 0)
+            effort_in = np.where(moving | ~locked, effort_in, 0.0)
+            regime = np.where(
+                moving,
+                np.where(s > 0, DRIVING, np.where(locked, LOCKED, BACKDRIVEN)),
+                np.where(locked, LOCKED, REST),
+            ).astype(np.int8)
+            v_out = v
+            x, v, a = st.ratio * x, st.ratio * v, st.ratio * a
+            shaft_torque = inertia * a
+            series.append(StageSeries(st.name, effort, effort_in, s, regime, v_out, x, v, a, shaft_torque))
+            effort = effort_in + shaft_torque
+        return ChainSolution(
+            load_force=lf.axial,
+            transverse_force=lf.transverse,
+            load_moment=lf.moment,
+            axial_force=force,
+            normal_upper=n_up,
+            normal_lower=n_lo,
+            guide_branch=np.asarray(branch, dtype=np.int8),
+            stages=tuple(series),
+            motor_torque=effort,
+        )
+
+    def describe(self) -> dict[str, object]:
+        """Derived constants of the chain: ratios, efficiencies, self-locking, reflected mass."""
+        out: dict[str, object] = {
+            "transmission_ratio_rad_per_m": self.transmission_ratio,
+            "shaft_inertias": dict(zip([s.name for s in self.stages], self.shaft_inertias, strict=True)),
+            "stages": {s.name: s.describe() for s in self.stages},
+        }
+        try:
+            out["reflected_mass_kg"] = self.reflected_mass
+            out["frictionless_dynamic_coefficient"] = self.reflected_mass / self.transmission_ratio
+        except AttributeError:
+            pass
+        if hasattr(self.screw, "lead_angle") and self.screw.lead_angle is not None:
+            out["screw_lead_angle_deg"] = math.degrees(self.screw.lead_angle)
+        return out

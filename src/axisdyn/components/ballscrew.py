@@ -1,0 +1,115 @@
+"""Ball screw: converts the nut's (or screw's) rotation into the carriage's translation."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+from axisdyn.errors import ParameterError, require_angle, require_nonnegative, require_positive
+from axisdyn.formulas.ballscrew import ball_screw_torque_factor, screw_ratio
+from axisdyn.formulas.helix import lead_angle as _lead_angle
+from axisdyn.formulas.inertia import disc_inertia
+
+
+@dataclass(frozen=True)
+class BallScrew:
+    """Ball screw, eqs. (9)–(18) of Schonstein & Negrean (2017).
+
+    Parameters
+    ----------
+    lead : float
+        p_p, axial travel per revolution, [m].
+    radius : float
+        r_p, nut (ball-circle) radius, [m].
+    friction : float
+        μ_sbp, rolling friction coefficient between balls and races, [-] (0.003–0.01, THK).
+    ball_radius : float
+        r_b, [m]; only the rolling-moment term of eq. (15) uses it.
+    contact_angle : float
+        θ, [rad], default π/4 (manufacturers' value, §3.1 of the paper).
+    rotating : {"nut", "screw"}
+        Which member turns; the paper's axis turns the nut (design notes §2). Kinematics are the same;
+        it names the inertia below.
+    inertia : float
+        Inertia of the rotating member about the axis, [kg·m²].
+    lead_angle : float or None
+        α_p, [rad]; derived from lead and radius (eq. 9), or checked against them when given.
+    """
+
+    lead: float
+    radius: float
+    friction: float = 0.0
+    ball_radius: float = 0.0
+    contact_angle: float = math.pi / 4
+    rotating: Literal["nut", "screw"] = "nut"
+    inertia: float = 0.0
+    lead_angle: float | None = None
+    name: str = field(default="ballscrew", compare=False)
+
+    def __post_init__(self) -> None:
+        require_positive("lead", self.lead, "m")
+        require_positive("radius", self.radius, "m")
+        require_nonnegative("friction", self.friction)
+        require_nonnegative("ball_radius", self.ball_radius, "m")
+        require_nonnegative("inertia", self.inertia, "kg*m^2")
+        require_angle("contact_angle", self.contact_angle, 0.0, 90.0, closed_low=True)
+        if self.rotating not in ("nut", "screw"):
+            raise ParameterError("rotating", f"must be 'nut' or 'screw', got {self.rotating!r}")
+        if self.ball_radius >= self.radius:
+            raise ParameterError("ball_radius", f"must be < radius ({self.radius:g} m), got {self.ball_radius:g}")
+        derived = _lead_angle(self.lead, self.radius)
+        if self.lead_angle is not None and not math.isclose(self.lead_angle, derived, rel_tol=1e-3):
+            raise ParameterError(
+                "lead_angle",
+                f"{math.degrees(self.lead_angle):.6g} deg disagrees with atan(lead/(2π·radius)) = "
+                f"{math.degrees(derived):.6g} deg (eq. 9)",
+            )
+        object.__setattr__(self, "lead_angle", derived)
+        if math.cos(self.contact_angle) * math.cos(derived) - self.friction * math.sin(derived) <= 0:
+            raise ParameterError("friction", f"{self.friction:g} jams the screw when driven (eq. 15 denominator ≤ 0)")
+
+    @classmethod
+    def with_rotating_mass(cls, *, rotating_mass: float, **kwargs: object) -> BallScrew:
+        """Build with the rotating member's inertia from its mass, ``M r_p²/2`` (eq. 16)."""
+        require_nonnegative("rotating_mass", rotating_mass, "kg")
+        radius = kwargs["radius"]
+        assert isinstance(radius, float | int)
+        return cls(inertia=disc_inertia(rotating_mass, float(radius)), **kwargs)  # type: ignore[arg-type]
+
+    @property
+    def ratio(self) -> float:
+        """Angle of the rotating member per metre of travel, 2π/p_p, [rad/m] (eq. 10)."""
+        return screw_ratio(self.lead)
+
+    @property
+    def inertia_in(self) -> float:
+        return self.inertia
+
+    @property
+    def inertia_out(self) -> float:
+        return 0.0
+
+    def effort_factor(self, power_flow: int) -> float:
+        """Torque on the rotating member per newton of axial force, [m] (eqs. 15, 18)."""
+        assert self.lead_angle is not None
+        return float(
+            ball_screw_torque_factor(
+                self.lead_angle, self.friction, self.contact_angle, self.ball_radius, self.radius, power_flow
+            )
+        )
+
+    def describe(self) -> dict[str, float | str | bool]:
+        from axisdyn.components.stage import efficiencies
+
+        fwd, back = efficiencies(self)
+        assert self.lead_angle is not None
+        return {
+            "ratio_rad_per_m": self.ratio,
+            "lead_angle_deg": math.degrees(self.lead_angle),
+            "efficiency_driving": fwd,
+            "efficiency_backdriven": back,
+            "self_locking": back <= 0,
+            "rotating_member": self.rotating,
+            "inertia": self.inertia,
+        }

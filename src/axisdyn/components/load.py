@@ -1,0 +1,100 @@
+"""What the carriage must be given along and across the axis: the load of eq. (8) and (24)–(25).
+
+The axis model asks a load for :class:`LoadForces` at every sample. This module provides a
+translating mass with constant external forces; a robot model (Gibbs–Appell) supplies the same
+structure from its own dynamics.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from axisdyn.errors import require_angle, require_finite, require_nonnegative
+from axisdyn.trajectory.task import MotionSamples
+
+STANDARD_GRAVITY = 9.80665  # [m/s²], CGPM 1901
+
+
+@dataclass(frozen=True)
+class LoadForces:
+    """Per-sample load on the carriage, all arrays of the trajectory's shape.
+
+    Attributes
+    ----------
+    axial : ndarray
+        Q*, force the drive must supply along +x without guide friction, [N] (eq. 8).
+    axial_per_qdd : ndarray
+        ∂Q*/∂q̈, [kg]; Q* is affine in q̈ at a fixed state, which the torque law (33) needs.
+    transverse : ndarray
+        f_y, transverse load carried by the guides, [N] (eq. 24).
+    moment : ndarray
+        n_x, load moment about the axis, [N·m] (eq. 25).
+    """
+
+    axial: NDArray[np.float64]
+    axial_per_qdd: NDArray[np.float64]
+    transverse: NDArray[np.float64]
+    moment: NDArray[np.float64]
+
+
+class AxisLoad(Protocol):
+    """Anything that can tell the axis what the carriage must be given (the seam to a robot model)."""
+
+    def forces(self, motion: MotionSamples) -> LoadForces: ...
+
+
+@dataclass(frozen=True)
+class AxialLoad:
+    """A translating mass with constant external forces.
+
+    Parameters
+    ----------
+    mass : float
+        Everything that translates with the carriage, [kg].
+    external_force : float
+        Constant external force on the carriage along +x (e.g. a process force), [N].
+    transverse_force : float
+        Constant transverse force carried by the guides (+y), e.g. the weight of a horizontal
+        carriage, [N].
+    moment : float
+        Constant load moment about the axis, [N·m].
+    inclination : float
+        Angle of +x above the horizontal, [rad]; gravity then pulls along −x with m g sin(incl).
+    gravity : float
+        [m/s²].
+    """
+
+    mass: float
+    external_force: float = 0.0
+    transverse_force: float = 0.0
+    moment: float = 0.0
+    inclination: float = 0.0
+    gravity: float = STANDARD_GRAVITY
+
+    def __post_init__(self) -> None:
+        require_nonnegative("mass", self.mass, "kg")
+        for name in ("external_force", "transverse_force", "moment"):
+            require_finite(name, getattr(self, name))
+        require_angle("inclination", self.inclination, -90.0, 90.000001, closed_low=True)
+        require_nonnegative("gravity", self.gravity, "m/s^2")
+
+    @property
+    def static_axial_force(self) -> float:
+        """Force along +x the drive supplies at rest: against gravity and the external force, [N]."""
+        return self.mass * self.gravity * math.sin(self.inclination) - self.external_force
+
+    def forces(self, motion: MotionSamples) -> LoadForces:
+        """Load on the samples of ``motion``."""
+        qdd = np.asarray(motion.qdd, dtype=float)
+        ones = np.ones_like(qdd)
+        return LoadForces(
+            axial=self.mass * qdd + self.static_axial_force,
+            axial_per_qdd=self.mass * ones,
+            transverse=self.transverse_force * ones,
+            moment=self.moment * ones,
+        )

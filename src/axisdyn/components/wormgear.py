@@ -1,0 +1,138 @@
+"""Worm gear: the motor turns the worm, the worm turns the wheel (fixed to the nut in the paper)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from axisdyn.errors import ParameterError, require_angle, require_nonnegative, require_positive
+from axisdyn.formulas.helix import friction_angle as _friction_angle
+from axisdyn.formulas.helix import lead_angle
+from axisdyn.formulas.wormgear import is_self_locking, worm_ratio, worm_torque_factor
+
+_TOOTH_TOLERANCE = 0.01
+
+
+@dataclass(frozen=True)
+class WormGear:
+    """Worm and wheel, eqs. (19)–(21) and (28) of Schonstein & Negrean (2017).
+
+    Parameters
+    ----------
+    starts : int
+        Number of threads of the worm, z_1.
+    axial_pitch : float
+        p_x, axial distance between adjacent threads, [m] (π × axial module).
+    worm_radius : float
+        r_2M, worm pitch radius, [m].
+    wheel_radius : float
+        r_2m, wheel pitch radius, [m]; the wheel's pitch circle must hold a whole number of teeth,
+        2π r_2m / p_x.
+    friction : float
+        μ_2M, sliding friction coefficient of the mesh, [-].
+    pressure_angle : float
+        Normal pressure angle α_n, [rad], default 20°.
+    worm_inertia : float
+        Inertia of the worm about its axis, [kg·m²] (turns with the motor).
+    wheel_inertia : float
+        Inertia of the wheel, [kg·m²] (turns with the nut; eq. 16's second term).
+    helix_angle : float or None
+        α_2M, [rad]; derived from the geometry (tan α = p_2M/(2π r_2M)) or checked against it.
+    """
+
+    starts: int
+    axial_pitch: float
+    worm_radius: float
+    wheel_radius: float
+    friction: float = 0.0
+    pressure_angle: float = math.radians(20.0)
+    worm_inertia: float = 0.0
+    wheel_inertia: float = 0.0
+    helix_angle: float | None = None
+    name: str = field(default="worm_gear", compare=False)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.starts, bool) or not isinstance(self.starts, int) or self.starts < 1:
+            raise ParameterError("starts", f"must be a whole number >= 1, got {self.starts!r}")
+        require_positive("axial_pitch", self.axial_pitch, "m")
+        require_positive("worm_radius", self.worm_radius, "m")
+        require_positive("wheel_radius", self.wheel_radius, "m")
+        require_nonnegative("friction", self.friction)
+        require_nonnegative("worm_inertia", self.worm_inertia, "kg*m^2")
+        require_nonnegative("wheel_inertia", self.wheel_inertia, "kg*m^2")
+        require_angle("pressure_angle", self.pressure_angle, 0.0, 45.0, closed_low=True)
+        teeth = self.wheel_teeth
+        if abs(teeth - round(teeth)) > _TOOTH_TOLERANCE or round(teeth) < 1:
+            raise ParameterError(
+                "wheel_radius",
+                f"2π·{self.wheel_radius:g} m / axial_pitch {self.axial_pitch:g} m = {teeth:.6g} teeth, "
+                "not a whole number",
+            )
+        derived = lead_angle(self.lead, self.worm_radius)
+        if self.helix_angle is not None and not math.isclose(self.helix_angle, derived, rel_tol=1e-3):
+            raise ParameterError(
+                "helix_angle",
+                f"{math.degrees(self.helix_angle):.6g} deg disagrees with atan(starts·axial_pitch/(2π·worm_radius)) "
+                f"= {math.degrees(derived):.6g} deg",
+            )
+        object.__setattr__(self, "helix_angle", derived)
+        if derived + self.friction_angle >= math.pi / 2:
+            raise ParameterError("friction", f"{self.friction:g} jams the worm when driven (α + φ' ≥ 90°)")
+
+    @property
+    def lead(self) -> float:
+        """p_2M = z_1 · p_x, [m] (design notes §2: the lead, not the pitch)."""
+        return self.starts * self.axial_pitch
+
+    @property
+    def wheel_teeth(self) -> float:
+        return 2.0 * math.pi * self.wheel_radius / self.axial_pitch
+
+    @property
+    def friction_angle(self) -> float:
+        """φ' = atan(μ / cos α_n), [rad]."""
+        return _friction_angle(self.friction, self.pressure_angle)
+
+    @property
+    def ratio(self) -> float:
+        """Worm turns per wheel turn, 2π r_2m / p_2M (eq. 19)."""
+        return worm_ratio(self.lead, self.wheel_radius)
+
+    @property
+    def inertia_in(self) -> float:
+        return self.worm_inertia
+
+    @property
+    def inertia_out(self) -> float:
+        return self.wheel_inertia
+
+    @property
+    def self_locking(self) -> bool:
+        """Static self-locking: the wheel cannot drive the worm (α_2M ≤ φ')."""
+        assert self.helix_angle is not None
+        return is_self_locking(self.helix_angle, self.friction_angle)
+
+    def effort_factor(self, power_flow: int) -> float:
+        """Worm torque per unit wheel torque (eq. 28, with the direction of power flow)."""
+        assert self.helix_angle is not None
+        return float(
+            worm_torque_factor(self.helix_angle, self.friction_angle, self.worm_radius, self.wheel_radius, power_flow)
+        )
+
+    def describe(self) -> dict[str, float | str | bool]:
+        from axisdyn.components.stage import efficiencies
+
+        fwd, back = efficiencies(self)
+        assert self.helix_angle is not None
+        return {
+            "ratio": self.ratio,
+            "lead_m": self.lead,
+            "wheel_teeth": round(self.wheel_teeth),
+            "helix_angle_deg": math.degrees(self.helix_angle),
+            "friction_angle_deg": math.degrees(self.friction_angle),
+            "efficiency_driving": fwd,
+            "efficiency_backdriven": back,
+            "self_locking": self.self_locking,
+            "worm_inertia": self.worm_inertia,
+            "wheel_inertia": self.wheel_inertia,
+        }

@@ -1,0 +1,1 @@
+"""TOML configuration: strict validation (types, units, ranges, unknown keys) → layer-2 objects."""

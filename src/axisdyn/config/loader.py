@@ -1,0 +1,215 @@
+"""Load a TOML config: parse, apply overrides, validate, and build the layer-2 objects.
+
+Every problem becomes a :class:`ConfigError` whose lines name the dotted key and the bad value.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TypeVar
+
+from pydantic import ValidationError
+
+from axisdyn.config.overrides import OverrideError, apply_override
+from axisdyn.config.schema import AxisConfig, SequenceSpec
+from axisdyn.errors import ParameterError, TrajectoryError
+
+T = TypeVar("T")
+
+
+class ConfigError(ValueError):
+    """A config that cannot be used; ``problems`` holds one line per offending key."""
+
+    def __init__(self, problems: list[str]) -> None:
+        super().__init__("\n".join(problems))
+        self.problems = problems
+
+
+def _format_validation(exc: ValidationError) -> list[str]:
+    lines = []
+    for err in exc.errors():
+        loc = [str(x) for x in err["loc"]]
+        msg = err["msg"]
+        if err["type"] == "unknown_key":
+            loc.append(err["ctx"]["key"])
+        elif err["type"] == "missing":
+            msg = "missing required key"
+        elif msg.startswith("Value error, "):
+            msg = msg[len("Value error, ") :]
+        elif err["type"] not in ("not_a_table",):
+            msg = f"{msg}, got {err['input']!r}"
+        lines.append(f"{'.'.join(loc) or '(top level)'}: {msg}")
+    return lines
+
+
+def _build(prefix: str, factory: Callable[..., T], **kwargs: Any) -> T:
+    try:
+        return factory(**kwargs)
+    except ParameterError as exc:
+        raise ConfigError([str(exc.prefixed(prefix))]) from None
+
+
+@dataclass(frozen=True)
+class Project:
+    """A validated config and the objects built from it."""
+
+    config: AxisConfig
+    axis: Any  # axisdyn.axis.Axis
+    task: Any  # axisdyn.trajectory.task.Task
+    source: str
+
+    @property
+    def name(self) -> str:
+        return self.config.name
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError([f"{p}: cannot read the config ({exc.strerror or exc})"]) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError([f"{p}: invalid TOML: {exc}"]) from None
+
+
+def validate(data: dict[str, Any]) -> AxisConfig:
+    try:
+        return AxisConfig.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_validation(exc)) from None
+
+
+def load_config(path: str | Path, overrides: Iterable[str] = ()) -> Project:
+    """Read, override (``dotted.key=value``), validate and build.
+
+    Raises
+    ------
+    ConfigError
+        Naming every offending key.
+    """
+    data = read_toml(path)
+    try:
+        for assignment in overrides:
+            apply_override(data, assignment)
+    except OverrideError as exc:
+        raise ConfigError([str(exc)]) from None
+    return build(validate(data), source=str(path))
+
+
+def build(cfg: AxisConfig, source: str = "<config>") -> Project:
+    """Layer-2 objects from a validated config."""
+    from axisdyn.axis import Axis
+    from axisdyn.components.ballscrew import BallScrew
+    from axisdyn.components.gearbox import Coupling, Gearbox
+    from axisdyn.components.guides import LinearGuides
+    from axisdyn.components.load import AxialLoad
+    from axisdyn.components.motor import Motor
+    from axisdyn.components.wormgear import WormGear
+    from axisdyn.formulas.inertia import disc_inertia
+
+    ld = cfg.load
+    load = _build("load", AxialLoad, **ld.model_dump())
+
+    g = cfg.guides
+    if g.lever_arm is None and g.friction > 0:
+        raise ConfigError(["guides.lever_arm: missing required key (needed when guides.friction > 0)"])
+    guides = _build("guides", LinearGuides, friction=g.friction, lever_arm=g.lever_arm or 1.0)
+
+    bs = cfg.ballscrew
+    if bs.inertia is not None and bs.rotating_mass is not None:
+        raise ConfigError(["ballscrew.rotating_mass: give either inertia or rotating_mass, not both"])
+    if bs.rotating_mass is not None and bs.rotating_mass < 0:
+        raise ConfigError([f"ballscrew.rotating_mass: must be >= 0 kg, got {bs.rotating_mass:g}"])
+    screw_inertia = bs.inertia if bs.inertia is not None else disc_inertia(bs.rotating_mass or 0.0, bs.radius)
+    screw = _build(
+        "ballscrew",
+        BallScrew,
+        lead=bs.lead,
+        radius=bs.radius,
+        friction=bs.friction,
+        ball_radius=bs.ball_radius,
+        contact_angle=bs.contact_angle,
+        rotating=bs.rotating,
+        inertia=screw_inertia,
+        lead_angle=bs.lead_angle,
+    )
+
+    gears: list[Any] = []
+    if (w := cfg.worm_gear) is not None:
+        if (w.axial_pitch is None) == (w.module is None):
+            raise ConfigError(["worm_gear.axial_pitch: give exactly one of axial_pitch and module"])
+        if w.wheel_inertia is not None and w.wheel_mass is not None:
+            raise ConfigError(["worm_gear.wheel_mass: give either wheel_inertia or wheel_mass, not both"])
+        if w.wheel_mass is not None and w.wheel_mass < 0:
+            raise ConfigError([f"worm_gear.wheel_mass: must be >= 0 kg, got {w.wheel_mass:g}"])
+        pitch = w.axial_pitch if w.axial_pitch is not None else math.pi * (w.module or 0.0)
+        if w.module is not None and w.module <= 0:
+            raise ConfigError([f"worm_gear.module: must be > 0 m, got {w.module:g}"])
+        wheel_inertia = w.wheel_inertia if w.wheel_inertia is not None else disc_inertia(w.wheel_mass or 0.0, w.wheel_radius)
+        gears.append(
+            _build(
+                "worm_gear",
+                WormGear,
+                starts=w.starts,
+                axial_pitch=pitch,
+                worm_radius=w.worm_radius,
+                wheel_radius=w.wheel_radius,
+                friction=w.friction,
+                pressure_angle=w.pressure_angle,
+                worm_inertia=w.worm_inertia,
+                wheel_inertia=wheel_inertia,
+                helix_angle=w.helix_angle,
+            )
+        )
+    if (gb := cfg.gearbox) is not None:
+        gears.append(_build("gearbox", Gearbox, **gb.model_dump()))
+    if (cp := cfg.coupling) is not None:
+        gears.append(_build("coupling", Coupling, inertia=cp.inertia))
+    motor = _build("motor", Motor, rotor_inertia=cfg.motor.rotor_inertia)
+    axis = _build("", Axis, load=load, guides=guides, screw=screw, gears=tuple(gears), motor=motor)
+
+    out = cfg.output
+    if out.samples_per_segment < 2 or out.samples_per_segment % 2:
+        raise ConfigError([f"output.samples_per_segment: must be an even number >= 2, got {out.samples_per_segment}"])
+    if not 20 <= out.dpi <= 600:
+        raise ConfigError([f"output.dpi: must be in [20, 600], got {out.dpi}"])
+    return Project(config=cfg, axis=axis, task=build_task(cfg.task.sequences), source=source)
+
+
+def build_task(specs: list[SequenceSpec]) -> Any:
+    from axisdyn.trajectory.task import Sequence, Task
+    from axisdyn.trajectory.threen import ThreeNProblem, solve_3n
+
+    sequences = []
+    names: set[str] = set()
+    for k, s in enumerate(specs):
+        where = f"task.sequences.{k}"
+        name = s.name or f"sequence {k + 1}"
+        if name in names:
+            raise ConfigError([f"{where}.name: {name!r} is used by an earlier sequence"])
+        names.add(name)
+        problem = ThreeNProblem(
+            times=s.times,
+            positions=s.positions,
+            start_velocity=s.start_velocity,
+            start_acceleration=s.start_acceleration,
+            end_velocity=s.end_velocity,
+            end_acceleration=s.end_acceleration,
+            name=name,
+        )
+        try:
+            sequences.append(Sequence(name, solve_3n(problem)))
+        except TrajectoryError as exc:
+            raise ConfigError([f"{where}{'.' + exc.field if exc.field else ''}: {exc}"]) from None
+    try:
+        return Task(tuple(sequences))
+    except TrajectoryError as exc:
+        where = "task.sequences" + (f".{exc.index}" if exc.index is not None else "")
+        raise ConfigError([f"{where}{'.' + exc.field if exc.field else ''}: {exc}"]) from None

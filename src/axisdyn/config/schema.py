@@ -1,0 +1,172 @@
+"""The configuration schema. Types and units only; ranges are checked by the components themselves
+(layer 2), so that the Python API and the config reject the same values with the same words."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic_core import PydanticCustomError
+
+from axisdyn.config.units import quantity, quantity_or_free
+
+
+def _strict_int(value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"expected a whole number, got {value!r}")
+    return value
+
+
+def _strict_bool(value: object) -> bool:
+    if not isinstance(value, bool):
+        raise ValueError(f"expected true or false, got {value!r}")
+    return value
+
+
+Length = Annotated[float, BeforeValidator(quantity("m"))]
+Mass = Annotated[float, BeforeValidator(quantity("kg"))]
+Force = Annotated[float, BeforeValidator(quantity("N"))]
+Moment = Annotated[float, BeforeValidator(quantity("N*m"))]
+Inertia = Annotated[float, BeforeValidator(quantity("kg*m**2"))]
+Angle = Annotated[float, BeforeValidator(quantity("rad"))]
+Ratio = Annotated[float, BeforeValidator(quantity("dimensionless"))]
+Time = Annotated[float, BeforeValidator(quantity("s"))]
+Acceleration = Annotated[float, BeforeValidator(quantity("m/s**2"))]
+PositionOrFree = Annotated[float | None, BeforeValidator(quantity_or_free("m"))]
+VelocityOrFree = Annotated[float | None, BeforeValidator(quantity_or_free("m/s"))]
+AccelerationOrFree = Annotated[float | None, BeforeValidator(quantity_or_free("m/s**2"))]
+WholeNumber = Annotated[int, BeforeValidator(_strict_int)]
+Flag = Annotated[bool, BeforeValidator(_strict_bool)]
+
+
+class Section(BaseModel):
+    """A config table: unknown keys are errors, with a suggestion when one is close."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _reject_unknown(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            known = list(cls.model_fields)
+            for key in data:
+                if key not in cls.model_fields:
+                    close = difflib.get_close_matches(str(key), known, n=1, cutoff=0.6)
+                    hint = f" (did you mean '{close[0]}'?)" if close else f" (known keys: {', '.join(known)})"
+                    raise PydanticCustomError("unknown_key", "unknown key{hint}", {"key": str(key), "hint": hint})
+        elif data is not None:
+            raise PydanticCustomError("not_a_table", "expected a table of keys, got {value}", {"value": repr(data)})
+        return data
+
+
+class LoadSpec(Section):
+    """[load]: the carriage and what it carries."""
+
+    mass: Mass = Field(description="everything that translates with the carriage [kg]")
+    external_force: Force = Field(0.0, description="constant external force on the carriage along +x [N]")
+    transverse_force: Force = Field(0.0, description="transverse load carried by the guides, +y [N]")
+    moment: Moment = Field(0.0, description="load moment about the axis [N·m]")
+    inclination: Angle = Field(0.0, description="angle of +x above horizontal [rad]")
+    gravity: Acceleration = Field(9.80665, description="[m/s²]")
+
+
+class GuidesSpec(Section):
+    """[guides]: sliding friction of the carriage's guides (eqs. 22–26)."""
+
+    friction: Ratio = Field(0.0, description="sliding friction coefficient μ_2T [-]")
+    lever_arm: Length | None = Field(None, description="distance from the axis to each guide d_2 [m]")
+
+
+class BallScrewSpec(Section):
+    """[ballscrew] (eqs. 9–18)."""
+
+    lead: Length = Field(description="axial travel per revolution p_p [m]")
+    radius: Length = Field(description="nut (ball circle) radius r_p [m]")
+    friction: Ratio = Field(0.0, description="rolling friction coefficient μ_sbp [-]")
+    ball_radius: Length = Field(0.0, description="ball radius r_b [m]")
+    contact_angle: Angle = Field(math.pi / 4, description="contact angle θ [rad]")
+    rotating: Literal["nut", "screw"] = Field("nut", description="which member turns")
+    inertia: Inertia | None = Field(None, description="inertia of the rotating member [kg·m²]")
+    rotating_mass: Mass | None = Field(None, description="mass of the rotating member, inertia M r_p²/2 (eq. 16) [kg]")
+    lead_angle: Angle | None = Field(None, description="α_p, checked against atan(lead/(2π r_p)) [rad]")
+
+
+class WormGearSpec(Section):
+    """[worm_gear] (eqs. 19–21, 28)."""
+
+    starts: WholeNumber = Field(description="number of worm threads z_1")
+    axial_pitch: Length | None = Field(None, description="axial pitch p_x [m] (or give module)")
+    module: Length | None = Field(None, description="axial module m, p_x = π m [m]")
+    worm_radius: Length = Field(description="worm pitch radius r_2M [m]")
+    wheel_radius: Length = Field(description="wheel pitch radius r_2m [m]")
+    friction: Ratio = Field(0.0, description="mesh sliding friction μ_2M [-]")
+    pressure_angle: Angle = Field(math.radians(20.0), description="normal pressure angle α_n [rad]")
+    worm_inertia: Inertia = Field(0.0, description="worm inertia [kg·m²]")
+    wheel_inertia: Inertia | None = Field(None, description="wheel inertia [kg·m²]")
+    wheel_mass: Mass | None = Field(None, description="wheel mass, inertia M r_2m²/2 (eq. 16) [kg]")
+    helix_angle: Angle | None = Field(None, description="α_2M, checked against the geometry [rad]")
+
+
+class GearboxSpec(Section):
+    """[gearbox]: a catalogue gear stage between the screw (or worm) and the motor."""
+
+    ratio: Ratio = Field(description="input turns per output turn [-]")
+    efficiency: Ratio = Field(1.0, description="forward efficiency (0, 1]")
+    backdrive_efficiency: Ratio | None = Field(None, description="back-drive efficiency (0, 1], default = efficiency")
+    inertia: Inertia = Field(0.0, description="inertia reflected to the input [kg·m²]")
+
+
+class CouplingSpec(Section):
+    """[coupling]: direct coupling to the motor."""
+
+    inertia: Inertia = Field(0.0, description="[kg·m²]")
+
+
+class MotorSpec(Section):
+    """[motor]."""
+
+    rotor_inertia: Inertia = Field(0.0, description="[kg·m²]")
+
+
+class SequenceSpec(Section):
+    """[[task.sequences]]: one stroke, 3n trajectory (eqs. 30–32)."""
+
+    name: str | None = Field(None, description="label used in outputs")
+    times: list[Time] = Field(description="knot times, strictly increasing [s]")
+    positions: list[PositionOrFree] = Field(description="knot positions [m], or 'free'")
+    start_velocity: VelocityOrFree = Field(0.0, description="[m/s] or 'free'")
+    start_acceleration: AccelerationOrFree = Field(0.0, description="[m/s²] or 'free'")
+    end_velocity: VelocityOrFree = Field(0.0, description="[m/s] or 'free'")
+    end_acceleration: AccelerationOrFree = Field(0.0, description="[m/s²] or 'free'")
+
+
+class TaskSpec(Section):
+    """[task]."""
+
+    sequences: list[SequenceSpec] = Field(min_length=1, description="strokes in time order")
+
+
+class OutputSpec(Section):
+    """[output]."""
+
+    samples_per_segment: WholeNumber = Field(100, description="samples per trajectory segment (even, ≥ 2)")
+    figures: Flag = Field(True, description="write PNG figures")
+    dpi: WholeNumber = Field(110, description="figure resolution")
+
+
+class AxisConfig(Section):
+    """The whole file."""
+
+    name: str = Field("axis", description="title used in outputs")
+    description: str = Field("", description="free text")
+    load: LoadSpec
+    guides: GuidesSpec = Field(default_factory=lambda: GuidesSpec())
+    ballscrew: BallScrewSpec
+    worm_gear: WormGearSpec | None = None
+    gearbox: GearboxSpec | None = None
+    coupling: CouplingSpec | None = None
+    motor: MotorSpec = Field(default_factory=lambda: MotorSpec())
+    task: TaskSpec
+    output: OutputSpec = Field(default_factory=lambda: OutputSpec())

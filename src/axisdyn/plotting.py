@@ -1,0 +1,111 @@
+"""Figures of axis results (Figs. 6–9 of the paper and the stage-by-stage torques).
+
+Uses matplotlib's object API with the Agg canvas (no pyplot, no global state), so figures can be
+made from threads and the physics modules never import matplotlib.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from axisdyn.components.stage import REGIME_NAMES
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from axisdyn.result import AxisResult
+
+_REGIME_COLOURS = {"driving": "#e8f1fa", "backdriven": "#fdf0e2", "locked": "#fbe3e3", "rest": "#f2f2f2"}
+
+
+def _figure(rows: int, height: float = 2.3) -> tuple[Figure, Any]:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    h = 0.9 + height * rows
+    fig = Figure(figsize=(7.5, h))
+    FigureCanvasAgg(fig)
+    # fixed margins: constrained layout would double the rendering time of a run
+    fig.subplots_adjust(left=0.11, right=0.975, top=1 - 0.62 / h, bottom=0.5 / h, hspace=0.12)
+    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    return fig, axes
+
+
+def _shade_regimes(ax: Any, t: np.ndarray, regime: np.ndarray) -> None:
+    """Shade the time spans of each regime (of the stage nearest the motor)."""
+    if t.size < 2:
+        return
+    change = np.flatnonzero(np.diff(regime)) + 1
+    starts = np.r_[0, change]
+    ends = np.r_[change, t.size - 1]
+    seen: set[str] = set()
+    for i0, i1 in zip(starts, ends, strict=True):
+        name = REGIME_NAMES[int(regime[i0])]
+        ax.axvspan(t[i0], t[i1], color=_REGIME_COLOURS[name], zorder=0, label=None if name in seen else name)
+        seen.add(name)
+
+
+def kinematics_figure(result: AxisResult, title: str | None = None) -> Figure:
+    """Figs. 6–7: generalized coordinate, velocity and acceleration against time."""
+    m = result.motion
+    fig, axes = _figure(3)
+    for ax, y, label in zip(axes, (m.q, m.qd, m.qdd), ("q [m]", "q̇ [m/s]", "q̈ [m/s²]"), strict=True):
+        ax.plot(m.t, y, color="C0")
+        ax.set_ylabel(label)
+    knots = m.t[m.knot_index] if m.knot_index is not None else []
+    for ax in axes:
+        for tk in knots:
+            ax.axvline(tk, color="0.6", lw=0.6, ls=":")
+    axes[-1].set_xlabel("τ [s]")
+    fig.suptitle(title or f"Kinematics, sequence {result.name}")
+    return fig
+
+
+def motor_torque_figure(result: AxisResult, title: str | None = None) -> Figure:
+    """Figs. 8–9: torque on the motor shaft, with the power-flow regime of the motor-side stage shaded."""
+    fig, axes = _figure(1, height=3.2)
+    ax = axes[0]
+    _shade_regimes(ax, result.t, result.chain.stages[-1].regime)
+    ax.plot(result.t, result.motor_torque * 1e3, color="C3", label="motor torque")
+    ax.axhline(0.0, color="0.3", lw=0.7)
+    ax.set_ylabel("Q_M [mN·m]")
+    ax.set_xlabel("τ [s]")
+    ax.legend(loc="best", fontsize="small")
+    laws = ", ".join(f"{law.phase}: {law.dynamic:.6g}·q̈ {law.static:+.3g}" for law in result.torque_laws()[:3])
+    fig.suptitle(title or f"Motor torque, sequence {result.name}\n{laws}", fontsize="medium")
+    return fig
+
+
+def stages_figure(result: AxisResult, title: str | None = None) -> Figure:
+    """Force or torque at every stage, from the load to the motor."""
+    c = result.chain
+    fig, axes = _figure(1 + len(c.stages), height=1.8)
+    axes[0].plot(result.t, c.load_force, label="load Q* (eq. 8)")
+    axes[0].plot(result.t, c.axial_force, ls="--", label="axial, with guide friction (eq. 26)")
+    axes[0].set_ylabel("force [N]")
+    axes[0].legend(fontsize="small", loc="best")
+    for k, (ax, s) in enumerate(zip(axes[1:], c.stages, strict=True)):
+        last = k == len(c.stages) - 1
+        _shade_regimes(ax, result.t, s.regime)
+        ax.plot(result.t, s.effort_in * 1e3, color="C2", label=f"{s.name}: torque at its input")
+        ax.plot(
+            result.t,
+            (s.effort_in + s.shaft_inertia_torque) * 1e3,
+            color="C3" if last else "C1",
+            ls="-" if last else "--",
+            label="+ shaft inertia = motor torque" if last else "+ shaft inertia",
+        )
+        ax.set_ylabel("[mN·m]")
+        ax.legend(fontsize="small", loc="best")
+    axes[-1].set_xlabel("τ [s]")
+    fig.suptitle(title or f"Stage by stage, sequence {result.name}")
+    return fig
+
+
+def save(fig: Figure, path: str | Path, dpi: int = 110) -> None:
+    fig.savefig(path, dpi=dpi)

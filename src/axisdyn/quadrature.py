@@ -1,0 +1,42 @@
+"""Time integrals over sampled series: composite Simpson on each uniformly sampled segment.
+
+Simpson's rule is exact for cubics; on the 3n trajectory the motor power of a frictionless chain is a
+cubic in time on each segment, so energy balances close to rounding error.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+
+def _simpson_uniform(y: NDArray[np.float64], h: float) -> float:
+    n = y.size - 1
+    if n < 1:
+        return 0.0
+    if n % 2 == 1:  # odd number of intervals: Simpson on all but the last, trapezoid on it
+        return _simpson_uniform(y[:-1], h) + 0.5 * h * float(y[-2] + y[-1]) if n > 1 else 0.5 * h * float(y[0] + y[1])
+    return h / 3.0 * float(y[0] + y[-1] + 4.0 * y[1:-1:2].sum() + 2.0 * y[2:-1:2].sum())
+
+
+def integrate(y: ArrayLike, t: ArrayLike, breaks: ArrayLike | None = None) -> float:
+    """∫ y dt over samples ``t``; ``breaks`` are indices (e.g. knots) between which sampling is uniform.
+
+    >>> t = np.linspace(0.0, 2.0, 11)
+    >>> round(integrate(t**3, t), 12)
+    4.0
+    """
+    y = np.asarray(y, dtype=float)
+    t = np.asarray(t, dtype=float)
+    idx = [0, t.size - 1] if breaks is None else sorted({0, t.size - 1, *np.asarray(breaks).tolist()})
+    total = 0.0
+    for i0, i1 in zip(idx[:-1], idx[1:], strict=True):
+        seg_t = t[i0 : i1 + 1]
+        if seg_t.size < 2:
+            continue
+        h = (seg_t[-1] - seg_t[0]) / (seg_t.size - 1)
+        if np.allclose(np.diff(seg_t), h, rtol=1e-9, atol=0.0):
+            total += _simpson_uniform(y[i0 : i1 + 1], float(h))
+        else:
+            total += float(np.trapezoid(y[i0 : i1 + 1], seg_t))
+    return total

@@ -1,0 +1,227 @@
+"""Result objects of the axis model: the time series of every stage and what they add up to.
+
+Plotting lives in :mod:`axisdyn.plotting`; these objects only delegate to it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from axisdyn.components.stage import REGIME_NAMES
+from axisdyn.quadrature import integrate
+from axisdyn.trajectory.task import MotionSamples
+
+if TYPE_CHECKING:
+    from axisdyn.axis import Axis
+    from axisdyn.torque_law import TorqueLaw
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class StageSeries:
+    """One stage on every sample.
+
+    Attributes
+    ----------
+    effort_out : force [N] (screw) or torque [N·m] the stage delivers at its output
+    effort_in : torque at its input shaft, before that shaft's inertia [N·m]
+    power_flow : +1 driving, −1 back-driven (the ``s`` of ``tan(α + sφ)``)
+    regime : codes of :data:`axisdyn.components.stage.REGIME_NAMES`
+    speed_out : speed of the output [m/s or rad/s]
+    angle, speed, accel : input shaft motion [rad, rad/s, rad/s²]
+    shaft_inertia_torque : inertia torque of everything on the input shaft [N·m]
+    """
+
+    name: str
+    effort_out: FloatArray
+    effort_in: FloatArray
+    power_flow: NDArray[np.int8]
+    regime: NDArray[np.int8]
+    speed_out: FloatArray
+    angle: FloatArray
+    speed: FloatArray
+    accel: FloatArray
+    shaft_inertia_torque: FloatArray
+
+    @property
+    def power_out(self) -> FloatArray:
+        return self.effort_out * self.speed_out
+
+    @property
+    def power_in(self) -> FloatArray:
+        return self.effort_in * self.speed
+
+    @property
+    def power_loss(self) -> FloatArray:
+        """Power dissipated by the stage's friction, ≥ 0 [W]."""
+        return self.power_in - self.power_out
+
+
+@dataclass(frozen=True)
+class ChainSolution:
+    """Forces along the chain on every sample (see :meth:`axisdyn.axis.Axis.simulate`)."""
+
+    load_force: FloatArray
+    transverse_force: FloatArray
+    load_moment: FloatArray
+    axial_force: FloatArray
+    normal_upper: FloatArray
+    normal_lower: FloatArray
+    guide_branch: NDArray[np.int8]
+    stages: tuple[StageSeries, ...]
+    motor_torque: FloatArray
+
+
+@dataclass(frozen=True)
+class AxisResult:
+    """The axis on one sequence: motion, every stage's efforts, powers and regimes, and the torque law.
+
+    ``law_dynamic`` and ``law_static`` are the A and B of ``Q_M = A·q̈ + B`` (eq. 33) on every sample,
+    from the chain with that sample's regimes held fixed; so ``motor_torque == A·q̈ + B`` holds exactly.
+    """
+
+    axis: Axis
+    motion: MotionSamples
+    chain: ChainSolution
+    law_dynamic: FloatArray
+    law_static: FloatArray
+    name: str = "sequence"
+
+    # --- motion of the motor ---------------------------------------------------------------
+    @property
+    def t(self) -> FloatArray:
+        return self.motion.t
+
+    @property
+    def motor_angle(self) -> FloatArray:
+        return self.chain.stages[-1].angle
+
+    @property
+    def motor_speed(self) -> FloatArray:
+        return self.chain.stages[-1].speed
+
+    @property
+    def motor_accel(self) -> FloatArray:
+        return self.chain.stages[-1].accel
+
+    @property
+    def motor_torque(self) -> FloatArray:
+        return self.chain.motor_torque
+
+    @property
+    def motor_power(self) -> FloatArray:
+        return self.motor_torque * self.motor_speed
+
+    @property
+    def guide_friction_force(self) -> FloatArray:
+        """Friction of the guides carried by the drive (axial force minus load force), [N]."""
+        return self.chain.axial_force - self.chain.load_force
+
+    @property
+    def guide_power_loss(self) -> FloatArray:
+        return self.guide_friction_force * self.motion.qd
+
+    @property
+    def moving(self) -> NDArray[np.bool_]:
+        return self.motion.direction != 0
+
+    # --- integrals ---------------------------------------------------------------------------
+    def integral(self, y: FloatArray) -> float:
+        return integrate(y, self.t, self.motion.knot_index)
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1] - self.t[0])
+
+    def summary(self) -> dict[str, Any]:
+        """Peak and RMS motor torque, peak speed, energies and the torque laws of this sequence."""
+        p = self.motor_power
+        dur = self.duration
+        rms = float(np.sqrt(self.integral(self.motor_torque**2) / dur)) if dur > 0 else 0.0
+        k = int(np.argmax(np.abs(self.motor_torque)))
+        kv = int(np.argmax(np.abs(self.motor_speed)))
+        losses = {s.name: self.integral(s.power_loss) for s in self.chain.stages}
+        losses["guides"] = self.integral(self.guide_power_loss)
+        return {
+            "name": self.name,
+            "t_start": float(self.t[0]),
+            "t_end": float(self.t[-1]),
+            "peak_motor_torque": float(self.motor_torque[k]),
+            "peak_motor_torque_time": float(self.t[k]),
+            "rms_motor_torque": rms,
+            "max_motor_speed": float(np.abs(self.motor_speed[kv])),
+            "max_motor_speed_time": float(self.t[kv]),
+            "peak_motor_power": float(p[int(np.argmax(np.abs(p)))]),
+            "energy": self.integral(p),
+            "energy_drawn": self.integral(np.maximum(p, 0.0)),
+            "energy_returned": -self.integral(np.minimum(p, 0.0)),
+            "energy_dissipated": losses,
+            "torque_law": [law.as_dict() for law in self.torque_laws()],
+        }
+
+    def torque_laws(self) -> list[TorqueLaw]:
+        from axisdyn.torque_law import torque_laws
+
+        return torque_laws(self)
+
+    # --- tables ------------------------------------------------------------------------------
+    def columns(self) -> dict[str, NDArray[Any]]:
+        """Every series by column name (SI units), in the order of ``timeseries.csv``."""
+        m, c = self.motion, self.chain
+        cols: dict[str, NDArray[Any]] = {
+            "t": m.t,
+            "q": m.q,
+            "qd": m.qd,
+            "qdd": m.qdd,
+            "jerk": m.jerk,
+            "direction": m.direction,
+            "motor_angle": self.motor_angle,
+            "motor_speed": self.motor_speed,
+            "motor_accel": self.motor_accel,
+            "motor_torque": self.motor_torque,
+            "motor_power": self.motor_power,
+            "law_dynamic": self.law_dynamic,
+            "law_static": self.law_static,
+            "load_force": c.load_force,
+            "guides_axial_force": c.axial_force,
+            "guides_friction_force": self.guide_friction_force,
+            "guides_normal_upper": c.normal_upper,
+            "guides_normal_lower": c.normal_lower,
+            "guides_power_loss": self.guide_power_loss,
+        }
+        for s in c.stages:
+            cols[f"{s.name}_effort_out"] = s.effort_out
+            cols[f"{s.name}_effort_in"] = s.effort_in
+            cols[f"{s.name}_shaft_angle"] = s.angle
+            cols[f"{s.name}_shaft_speed"] = s.speed
+            cols[f"{s.name}_shaft_accel"] = s.accel
+            cols[f"{s.name}_shaft_inertia_torque"] = s.shaft_inertia_torque
+            cols[f"{s.name}_power_out"] = s.power_out
+            cols[f"{s.name}_power_in"] = s.power_in
+            cols[f"{s.name}_power_loss"] = s.power_loss
+            cols[f"{s.name}_regime"] = np.array(REGIME_NAMES, dtype=object)[s.regime]
+        return cols
+
+    # --- plots (delegated) ------------------------------------------------------------------
+    def plot_kinematics(self, **kwargs: Any) -> Any:
+        """Figs. 6–7: q, q̇, q̈ against time."""
+        from axisdyn import plotting
+
+        return plotting.kinematics_figure(self, **kwargs)
+
+    def plot_motor_torque(self, **kwargs: Any) -> Any:
+        """Figs. 8–9: the motor torque against time, with phases marked."""
+        from axisdyn import plotting
+
+        return plotting.motor_torque_figure(self, **kwargs)
+
+    def plot_stages(self, **kwargs: Any) -> Any:
+        """Force or torque at every stage."""
+        from axisdyn import plotting
+
+        return plotting.stages_figure(self, **kwargs)

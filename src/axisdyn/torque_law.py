@@ -1,0 +1,125 @@
+"""The motor torque law of eq. (33), Q_M = A·q̈ + B, one per phase of fixed signs.
+
+A phase is a run of moving samples on which the direction of motion, the guides' friction branch
+and every stage's power flow stay the same. On a phase the chain is affine in q̈, and the model
+gives A and B exactly (:meth:`axisdyn.axis.Axis.simulate`); nothing is fitted.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from axisdyn.components.stage import BACKDRIVEN, DRIVING, LOCKED, REGIME_NAMES
+
+if TYPE_CHECKING:
+    from axisdyn.result import AxisResult
+
+_BRANCH_NAMES = {0: "transverse", 1: "moment+", -1: "moment-"}
+
+
+@dataclass(frozen=True)
+class TorqueLaw:
+    """``Q_M = dynamic·q̈ + static`` on one phase.
+
+    Attributes
+    ----------
+    phase : str
+        ``driving`` (every stage driven from the motor), ``backdriven`` (every stage returns power),
+        ``locked`` (some stage self-locks) or ``mixed``.
+    direction : int
+        +1 or −1, the direction of motion.
+    dynamic : float
+        A, [N·m·s²/m].
+    static : float
+        B, [N·m]; friction, gravity and external force along the axis.
+    stages : dict
+        Regime of each stage on the phase.
+    guide_friction : str
+        What governs the guides' normal forces: ``transverse`` load or the moment ``moment±``.
+    intervals : list of (float, float)
+        Sampled time intervals on which the phase holds, [s].
+    spread : float
+        Largest relative deviation of A or B across the phase's samples (0 for a constant load;
+        a robot load makes them depend on the configuration).
+    """
+
+    phase: str
+    direction: int
+    dynamic: float
+    static: float
+    stages: dict[str, str]
+    guide_friction: str
+    intervals: list[tuple[float, float]]
+    spread: float
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "phase": self.phase,
+            "direction": self.direction,
+            "dynamic": self.dynamic,
+            "static": self.static,
+            "stages": self.stages,
+            "guide_friction": self.guide_friction,
+            "intervals": [list(i) for i in self.intervals],
+            "spread": self.spread,
+        }
+
+    def __str__(self) -> str:
+        return f"Q_M = {self.dynamic:.10g}·q̈ {'+' if self.static >= 0 else '−'} {abs(self.static):.6g}  [{self.phase}]"
+
+
+def _phase_name(regimes: list[int]) -> str:
+    if any(r == LOCKED for r in regimes):
+        return "locked"
+    if all(r == DRIVING for r in regimes):
+        return "driving"
+    if all(r == BACKDRIVEN for r in regimes):
+        return "backdriven"
+    return "mixed"
+
+
+def torque_laws(result: AxisResult) -> list[TorqueLaw]:
+    """The laws of ``result``'s phases, in order of first appearance."""
+    moving = result.moving
+    chain = result.chain
+    keys = np.stack(
+        [result.motion.direction.astype(np.int8), chain.guide_branch]
+        + [s.power_flow for s in chain.stages]
+        + [s.regime for s in chain.stages]
+    ).T
+    t = result.t
+    groups: dict[tuple[int, ...], list[int]] = {}
+    for i in np.flatnonzero(moving):
+        groups.setdefault(tuple(int(v) for v in keys[i]), []).append(int(i))
+    laws = []
+    n_st = len(chain.stages)
+    for key, idx in groups.items():
+        a = result.law_dynamic[idx]
+        b = result.law_static[idx]
+        a0, b0 = float(np.median(a)), float(np.median(b))
+        scale = max(abs(a0), 1e-300), max(abs(b0), abs(a0) * 1e-12, 1e-300)
+        spread = float(max(np.max(np.abs(a - a0)) / scale[0], np.max(np.abs(b - b0)) / scale[1]))
+        runs: list[tuple[float, float]] = []
+        start = prev = idx[0]
+        for i in idx[1:] + [-1]:
+            if i != prev + 1:
+                runs.append((float(t[start]), float(t[prev])))
+                start = i
+            prev = i
+        regimes = list(key[2 + n_st :])
+        laws.append(
+            TorqueLaw(
+                phase=_phase_name(regimes),
+                direction=key[0],
+                dynamic=a0,
+                static=b0,
+                stages={s.name: REGIME_NAMES[r] for s, r in zip(chain.stages, regimes, strict=True)},
+                guide_friction=_BRANCH_NAMES[key[1]],
+                intervals=runs,
+                spread=spread,
+            )
+        )
+    return laws

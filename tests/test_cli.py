@@ -1,0 +1,131 @@
+"""The command line end to end: outputs, exit codes, messages, start-up."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from .conftest import EXAMPLE
+
+
+def axisdyn(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "axisdyn.cli", *args], capture_output=True, text=True, cwd=cwd, timeout=120
+    )
+
+
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("run") / "out"
+    r = axisdyn("run", str(EXAMPLE), "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "Torque laws" in r.stdout and "0.04719029335" in r.stdout
+    return out
+
+
+def test_run_writes_every_output(paper_run: Path) -> None:
+    names = {p.name for p in paper_run.iterdir()}
+    assert {"timeseries.csv", "summary.json", "table2.md"} <= names
+    for seq in ("seq1_posx", "seq2_negx"):
+        for kind in ("kinematics", "motor_torque", "stages"):
+            png = paper_run / f"{seq}_{kind}.png"
+            assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_timeseries_columns_and_knots(paper_run: Path) -> None:
+    with (paper_run / "timeseries.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    required = {"t", "sequence", "q", "qd", "qdd", "motor_angle", "motor_speed", "motor_accel", "motor_torque",
+                "ballscrew_effort_out", "ballscrew_power_in", "ballscrew_regime", "worm_gear_effort_in",
+                "worm_gear_regime", "guides_friction_force", "guides_normal_upper"}
+    assert required <= set(rows[0])
+    times = {float(r["t"]) for r in rows}
+    assert {9.0, 10.0, 11.0, 12.0, 35.5, 36.5, 37.5, 38.5} <= times
+    assert {r["worm_gear_regime"] for r in rows} <= {"driving", "backdriven", "locked", "rest"}
+    at10 = next(r for r in rows if float(r["t"]) == 10.0)
+    assert float(at10["qdd"]) == 0.125 and float(at10["qd"]) == 0.0625
+
+
+def test_summary_json_shape(paper_run: Path) -> None:
+    s = json.loads((paper_run / "summary.json").read_text())
+    seq = s["sequences"][0]
+    assert seq["name"] == "+x"
+    for key in ("knots", "peak_motor_torque", "rms_motor_torque", "max_motor_speed", "energy", "torque_law"):
+        assert key in seq
+    assert seq["knots"][1] == {"t": 10.0, "q": 7 / 48, "qd": 1 / 16, "qdd": 1 / 8}
+    driving = next(law for law in seq["torque_law"] if law["phase"] == "driving")
+    assert driving["dynamic"] == pytest.approx(0.04719029335, rel=1e-9)  # eq. (33), calibrated rotor inertia
+    assert set(driving) >= {"phase", "dynamic", "static"}
+
+
+def test_table2_markdown(paper_run: Path) -> None:
+    md = (paper_run / "table2.md").read_text()
+    assert "1/48·(τ − 9)³ + 1/8" in md
+    assert "−1/24·τ³ + 21/16·τ² − 219/16·τ + 759/16" in md
+
+
+def test_set_override_on_the_command_line(tmp_path: Path) -> None:
+    r = axisdyn("run", str(EXAMPLE), "--out", str(tmp_path / "o"), "--no-figures", "--set", "guides.friction=0")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    law = next(law for law in s["sequences"][0]["torque_law"] if law["phase"] == "driving")
+    assert law["static"] == pytest.approx(0.0, abs=1e-18)  # no guide friction, no moment: B = 0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--set", "ballscrew.lead=-0.02"], "ballscrew.lead: must be > 0 m, got -0.02"),
+        (["--set", "guides.fricton=0.1"], "did you mean 'friction'?"),
+        (["--set", "load.mass=\"5 m\""], "load.mass: expected a quantity in kg"),
+        (["--set", "task.sequences.0.times=[9, 10, 10, 12]"], "task.sequences.0.times"),
+    ],
+)
+def test_bad_input_exits_2_without_traceback_or_output(tmp_path: Path, args: list[str], message: str) -> None:
+    out = tmp_path / "never"
+    r = axisdyn("run", str(EXAMPLE), "--out", str(out), *args)
+    assert r.returncode == 2
+    assert message in r.stderr
+    assert "Traceback" not in r.stderr + r.stdout
+    assert not out.exists()
+    assert not any(p.name.startswith(".axisdyn-") for p in tmp_path.iterdir())
+
+
+def test_bad_files_exit_2(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("x = [\n")
+    for target, message in ((bad, "invalid TOML"), (tmp_path / "missing.toml", "cannot read the config")):
+        r = axisdyn("run", str(target))
+        assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
+
+
+def test_calibrate_recovers_the_example_rotor_inertia() -> None:
+    r = axisdyn("calibrate", str(EXAMPLE), "--key", "motor.rotor_inertia", "--target", "0.04719029335",
+                "--bracket", "0", "1e-3")
+    assert r.returncode == 0, r.stderr
+    value = float(r.stdout.split("=")[1].split()[0])
+    assert value == pytest.approx(3.99519304290e-06, rel=1e-9)
+
+
+def test_calibrate_unreachable_target_exit_2() -> None:
+    r = axisdyn("calibrate", str(EXAMPLE), "--key", "motor.rotor_inertia", "--target", "100", "--bracket", "0", "1e-3")
+    assert r.returncode == 2 and "is not reached" in r.stderr
+
+
+def test_check_and_table_commands() -> None:
+    r = axisdyn("check", str(EXAMPLE))
+    assert r.returncode == 0 and '"self_locking": false' in r.stdout
+    r = axisdyn("table", str(EXAMPLE))
+    assert r.returncode == 0 and "7/48" in r.stdout
+
+
+def test_help_imports_nothing_heavy() -> None:
+    code = "import sys, axisdyn.cli; print(sorted(m for m in ('numpy', 'matplotlib', 'pint', 'scipy') if m in sys.modules))"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.stdout.strip() == "[]"
+    assert axisdyn("--help").returncode == 0

@@ -1,0 +1,92 @@
+"""Config loading: units, overrides, and that every class of bad input names its key."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from axisdyn.config.loader import ConfigError, load_config
+from axisdyn.config.units import to_si
+
+from .conftest import EXAMPLE
+
+
+def test_example_loads_with_units() -> None:
+    p = load_config(EXAMPLE)
+    assert p.axis.screw.lead == pytest.approx(0.02)
+    assert p.axis.screw.contact_angle == pytest.approx(math.pi / 4)
+    worm = p.axis.gears[0]
+    assert worm.lead == pytest.approx(2 * math.pi * 2.5e-3)  # lead = starts × π·module
+    assert worm.wheel_inertia == pytest.approx(1.1e-4)  # eq. (16): M r²/2
+    assert p.axis.screw.inertia == pytest.approx(1.0e-5)
+    assert [s.name for s in p.task.sequences] == ["+x", "-x"]
+
+
+@pytest.mark.parametrize(
+    ("text", "unit", "value"),
+    [("20 mm", "m", 0.02), ("1.5 in", "m", 0.0381), ("45 deg", "rad", math.pi / 4), ("2 g*cm^2", "kg*m**2", 2e-7),
+     ("3", "kg", 3.0), (7, "N", 7.0), ("90 rpm", "rad/s", 3 * math.pi)],
+)
+def test_quantities(text: object, unit: str, value: float) -> None:
+    assert to_si(text, unit) == pytest.approx(value, rel=1e-12)
+
+
+def test_overrides_change_the_model() -> None:
+    base = load_config(EXAMPLE)
+    changed = load_config(EXAMPLE, ["guides.friction=0", "ballscrew.lead=\"10 mm\"", "task.sequences.0.name=\"fwd\""])
+    assert base.axis.guides.friction == 0.007 and changed.axis.guides.friction == 0
+    assert changed.axis.screw.lead == pytest.approx(0.01)
+    assert changed.task.sequences[0].name == "fwd"
+
+
+BAD = [
+    ("ballscrew.lead=-0.02", "ballscrew.lead: must be > 0 m, got -0.02"),
+    ("guides.fricton=0.1", "guides.fricton: unknown key (did you mean 'friction'?)"),
+    ("ballscrew.lead=\"5 kg\"", "ballscrew.lead: expected a quantity in m ([length]), got '5 kg' ([mass])"),
+    ("ballscrew.contact_angle=45", "ballscrew.contact_angle: must be in [0, 90) deg, got 45 rad"),
+    ("worm_gear.starts=2.5", "worm_gear.starts: expected a whole number, got 2.5"),
+    ("load.mass=true", "load.mass: expected a number"),
+    ("load.mass=\"abc\"", "load.mass: cannot read 'abc' as a quantity in kg"),
+    ("worm_gear.wheel_radius=\"24 mm\"", "worm_gear.wheel_radius: 2π·0.024 m / axial_pitch"),
+    ("worm_gear.helix_angle=\"10 deg\"", "worm_gear.helix_angle: 10 deg disagrees"),
+    ("worm_gear.axial_pitch=0.00785", "worm_gear.axial_pitch: give exactly one of axial_pitch and module"),
+    ("ballscrew.inertia=1e-5", "ballscrew.rotating_mass: give either inertia or rotating_mass"),
+    ("ballscrew.rotating=\"shaft\"", "ballscrew.rotating: Input should be 'nut' or 'screw', got 'shaft'"),
+    ("task.sequences.0.positions=[0.125, \"free\", 0.2, 0.25]", "task.sequences.0.positions: +x: 3 segment(s)"),
+    ("task.sequences.0.times=[9, 10, 10, 12]", "task.sequences.0.times: +x: a zero-length segment"),
+    ("task.sequences.1.positions=[0.3, \"free\", \"free\", 0.1]", "task.sequences.1.positions: sequence 1 ('-x')"),
+    ("task.sequences.1.name=\"+x\"", "task.sequences.1.name: '+x' is used by an earlier sequence"),
+    ("output.samples_per_segment=7", "output.samples_per_segment: must be an even number >= 2, got 7"),
+    ("motor=3", "motor: expected a table of keys, got 3"),
+    ("guides.friction=-1", "guides.friction: must be >= 0, got -1"),
+    ("guides.lever_arm=\"0.01 mm\"", "guides.lever_arm: the guides jam"),
+    ("worm_gear.friction=10", "worm_gear.friction: 10 jams the worm"),
+    ("task.sequences.5.name=\"x\"", "--set task.sequences.5: no item '5' in a list of 2"),
+    ("novalue", "--set 'novalue': expected dotted.key=value"),
+]
+
+
+@pytest.mark.parametrize(("override", "message"), BAD)
+def test_bad_values_name_the_key(override: str, message: str) -> None:
+    with pytest.raises(ConfigError) as info:
+        load_config(EXAMPLE, [override])
+    assert any(message in line for line in info.value.problems), info.value.problems
+
+
+def test_missing_sections_and_keys(tmp_path: Path) -> None:
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[load]\nmass = 1\n[ballscrew]\nradius = 0.01\n")
+    with pytest.raises(ConfigError) as info:
+        load_config(cfg)
+    assert "ballscrew.lead: missing required key" in info.value.problems
+    assert "task: missing required key" in info.value.problems
+
+
+def test_lever_arm_required_with_guide_friction(tmp_path: Path) -> None:
+    text = EXAMPLE.read_text().replace('lever_arm = "40 mm"', "")
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(text)
+    with pytest.raises(ConfigError, match=r"guides\.lever_arm: missing required key"):
+        load_config(cfg)
