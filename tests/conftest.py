@@ -42,7 +42,13 @@ def make_axis(
         screw=BallScrew(lead=0.02, radius=0.01, friction=screw_friction, ball_radius=1.5875e-3, inertia=1e-5),
         gears=(
             WormGear(
-                starts, math.pi * 2.5e-3, 0.0125, 0.025, friction=worm_friction, worm_inertia=9e-6, wheel_inertia=1.1e-4
+                starts,
+                math.pi * 2.5e-3,
+                0.0125,
+                0.025,
+                friction=worm_friction,
+                worm_inertia=9e-6,
+                wheel_inertia=1.1e-4,
             ),
         ),
         motor=Motor(4e-6),

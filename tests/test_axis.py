@@ -49,10 +49,14 @@ def test_frictionless_power_is_rate_of_kinetic_energy(sequences: tuple[Sequence,
     # and the work from the start to every knot equals the kinetic energy there
     m = res.motion
     for i in m.knot_index:
-        part = MotionSamples(*(getattr(m, f)[: i + 1] for f in ("t", "q", "qd", "qdd", "jerk", "direction")),
-                             knot_index=m.knot_index[m.knot_index <= i])
+        part = MotionSamples(
+            *(getattr(m, f)[: i + 1] for f in ("t", "q", "qd", "qdd", "jerk", "direction")),
+            knot_index=m.knot_index[m.knot_index <= i],
+        )
         sub = axis.simulate(part)
-        assert sub.integral(sub.motor_power) == pytest.approx(_kinetic_energy(axis, float(m.qd[i])), rel=1e-12, abs=1e-15)
+        assert sub.integral(sub.motor_power) == pytest.approx(
+            _kinetic_energy(axis, float(m.qd[i])), rel=1e-12, abs=1e-15
+        )
 
 
 def test_energy_books_close_with_friction(sequences: tuple[Sequence, Sequence]) -> None:
@@ -115,7 +119,9 @@ def test_deceleration_backdrives_the_stages(sequences: tuple[Sequence, Sequence]
     assert {"driving", "backdriven"} <= phases
 
 
-def test_self_locking_worm_needs_positive_torque_while_decelerating(sequences: tuple[Sequence, Sequence]) -> None:
+def test_self_locking_worm_needs_positive_torque_while_decelerating(
+    sequences: tuple[Sequence, Sequence],
+) -> None:
     # 1 start, module 2.5, r_2M = 12.5 mm: α = atan(π·2.5/(2π·12.5)) = 5.71° < φ' = atan(0.15/cos 20°) = 9.07°.
     # No inertia on the motor shaft: with it, the motor would also have to brake its own rotor.
     axis = Axis(
@@ -216,3 +222,15 @@ def test_rotating_screw_with_coupling_frictionless_and_catalogue_gearbox() -> No
 def test_guides_that_jam_are_rejected() -> None:
     with pytest.raises(ParameterError, match="guides jam"):
         Axis(AxialLoad(1.0), LinearGuides(0.9, 0.001), BallScrew(lead=0.02, radius=0.01))
+
+
+def test_no_transverse_load_gives_purely_dynamic_laws(sequences: tuple[Sequence, Sequence]) -> None:
+    # docs/paper.md, eq. (33): with no transverse load, no moment and no axial force, guide friction
+    # comes only from the screw's reaction torque (∝ q̈), so B = 0 exactly and there are two phases.
+    axis = make_axis(transverse=0.0)
+    for seq in sequences:
+        laws = axis.simulate(seq.sample(100)).torque_laws()
+        assert [law.phase for law in laws] == ["driving", "backdriven"]
+        assert all(law.static == 0.0 for law in laws)
+        # the guide friction raises A by the factor 1/(1 − μ K_s/d) on the screw's share
+        assert laws[0].guide_friction == ("moment+" if seq.name == "+x" else "moment-")

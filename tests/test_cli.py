@@ -40,9 +40,24 @@ def test_run_writes_every_output(paper_run: Path) -> None:
 def test_timeseries_columns_and_knots(paper_run: Path) -> None:
     with (paper_run / "timeseries.csv").open() as fh:
         rows = list(csv.DictReader(fh))
-    required = {"t", "sequence", "q", "qd", "qdd", "motor_angle", "motor_speed", "motor_accel", "motor_torque",
-                "ballscrew_effort_out", "ballscrew_power_in", "ballscrew_regime", "worm_gear_effort_in",
-                "worm_gear_regime", "guides_friction_force", "guides_normal_upper"}
+    required = {
+        "t",
+        "sequence",
+        "q",
+        "qd",
+        "qdd",
+        "motor_angle",
+        "motor_speed",
+        "motor_accel",
+        "motor_torque",
+        "ballscrew_effort_out",
+        "ballscrew_power_in",
+        "ballscrew_regime",
+        "worm_gear_effort_in",
+        "worm_gear_regime",
+        "guides_friction_force",
+        "guides_normal_upper",
+    }
     assert required <= set(rows[0])
     times = {float(r["t"]) for r in rows}
     assert {9.0, 10.0, 11.0, 12.0, 35.5, 36.5, 37.5, 38.5} <= times
@@ -82,7 +97,7 @@ def test_set_override_on_the_command_line(tmp_path: Path) -> None:
     [
         (["--set", "ballscrew.lead=-0.02"], "ballscrew.lead: must be > 0 m, got -0.02"),
         (["--set", "guides.fricton=0.1"], "did you mean 'friction'?"),
-        (["--set", "load.mass=\"5 m\""], "load.mass: expected a quantity in kg"),
+        (["--set", 'load.mass="5 m"'], "load.mass: expected a quantity in kg"),
         (["--set", "task.sequences.0.times=[9, 10, 10, 12]"], "task.sequences.0.times"),
     ],
 )
@@ -105,8 +120,17 @@ def test_bad_files_exit_2(tmp_path: Path) -> None:
 
 
 def test_calibrate_recovers_the_example_rotor_inertia() -> None:
-    r = axisdyn("calibrate", str(EXAMPLE), "--key", "motor.rotor_inertia", "--target", "0.04719029335",
-                "--bracket", "0", "1e-3")
+    r = axisdyn(
+        "calibrate",
+        str(EXAMPLE),
+        "--key",
+        "motor.rotor_inertia",
+        "--target",
+        "0.04719029335",
+        "--bracket",
+        "0",
+        "1e-3",
+    )
     assert r.returncode == 0, r.stderr
     value = float(r.stdout.split("=")[1].split()[0])
     assert value == pytest.approx(3.99519304290e-06, rel=1e-9)
@@ -125,7 +149,8 @@ def test_check_and_table_commands() -> None:
 
 
 def test_help_imports_nothing_heavy() -> None:
-    code = "import sys, axisdyn.cli; print(sorted(m for m in ('numpy', 'matplotlib', 'pint', 'scipy') if m in sys.modules))"
+    heavy = "('numpy', 'matplotlib', 'pint', 'scipy')"
+    code = f"import sys, axisdyn.cli; print(sorted(m for m in {heavy} if m in sys.modules))"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.stdout.strip() == "[]"
     assert axisdyn("--help").returncode == 0

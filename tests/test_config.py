@@ -26,8 +26,15 @@ def test_example_loads_with_units() -> None:
 
 @pytest.mark.parametrize(
     ("text", "unit", "value"),
-    [("20 mm", "m", 0.02), ("1.5 in", "m", 0.0381), ("45 deg", "rad", math.pi / 4), ("2 g*cm^2", "kg*m**2", 2e-7),
-     ("3", "kg", 3.0), (7, "N", 7.0), ("90 rpm", "rad/s", 3 * math.pi)],
+    [
+        ("20 mm", "m", 0.02),
+        ("1.5 in", "m", 0.0381),
+        ("45 deg", "rad", math.pi / 4),
+        ("2 g*cm^2", "kg*m**2", 2e-7),
+        ("3", "kg", 3.0),
+        (7, "N", 7.0),
+        ("90 rpm", "rad/s", 3 * math.pi),
+    ],
 )
 def test_quantities(text: object, unit: str, value: float) -> None:
     assert to_si(text, unit) == pytest.approx(value, rel=1e-12)
@@ -35,7 +42,7 @@ def test_quantities(text: object, unit: str, value: float) -> None:
 
 def test_overrides_change_the_model() -> None:
     base = load_config(EXAMPLE)
-    changed = load_config(EXAMPLE, ["guides.friction=0", "ballscrew.lead=\"10 mm\"", "task.sequences.0.name=\"fwd\""])
+    changed = load_config(EXAMPLE, ["guides.friction=0", 'ballscrew.lead="10 mm"', 'task.sequences.0.name="fwd"'])
     assert base.axis.guides.friction == 0.007 and changed.axis.guides.friction == 0
     assert changed.axis.screw.lead == pytest.approx(0.01)
     assert changed.task.sequences[0].name == "fwd"
@@ -44,26 +51,29 @@ def test_overrides_change_the_model() -> None:
 BAD = [
     ("ballscrew.lead=-0.02", "ballscrew.lead: must be > 0 m, got -0.02"),
     ("guides.fricton=0.1", "guides.fricton: unknown key (did you mean 'friction'?)"),
-    ("ballscrew.lead=\"5 kg\"", "ballscrew.lead: expected a quantity in m ([length]), got '5 kg' ([mass])"),
+    ('ballscrew.lead="5 kg"', "ballscrew.lead: expected a quantity in m ([length]), got '5 kg' ([mass])"),
     ("ballscrew.contact_angle=45", "ballscrew.contact_angle: must be in [0, 90) deg, got 45 rad"),
     ("worm_gear.starts=2.5", "worm_gear.starts: expected a whole number, got 2.5"),
     ("load.mass=true", "load.mass: expected a number"),
-    ("load.mass=\"abc\"", "load.mass: cannot read 'abc' as a quantity in kg"),
-    ("worm_gear.wheel_radius=\"24 mm\"", "worm_gear.wheel_radius: 2π·0.024 m / axial_pitch"),
-    ("worm_gear.helix_angle=\"10 deg\"", "worm_gear.helix_angle: 10 deg disagrees"),
+    ('load.mass="abc"', "load.mass: cannot read 'abc' as a quantity in kg"),
+    ('worm_gear.wheel_radius="24 mm"', "worm_gear.wheel_radius: 2π·0.024 m / axial_pitch"),
+    ('worm_gear.helix_angle="10 deg"', "worm_gear.helix_angle: 10 deg disagrees"),
     ("worm_gear.axial_pitch=0.00785", "worm_gear.axial_pitch: give exactly one of axial_pitch and module"),
     ("ballscrew.inertia=1e-5", "ballscrew.rotating_mass: give either inertia or rotating_mass"),
-    ("ballscrew.rotating=\"shaft\"", "ballscrew.rotating: Input should be 'nut' or 'screw', got 'shaft'"),
-    ("task.sequences.0.positions=[0.125, \"free\", 0.2, 0.25]", "task.sequences.0.positions: +x: 3 segment(s)"),
+    ('ballscrew.rotating="shaft"', "ballscrew.rotating: Input should be 'nut' or 'screw', got 'shaft'"),
+    ('task.sequences.0.positions=[0.125, "free", 0.2, 0.25]', "task.sequences.0.positions: +x: 3 segment(s)"),
     ("task.sequences.0.times=[9, 10, 10, 12]", "task.sequences.0.times: +x: a zero-length segment"),
-    ("task.sequences.1.positions=[0.3, \"free\", \"free\", 0.1]", "task.sequences.1.positions: sequence 1 ('-x')"),
-    ("task.sequences.1.name=\"+x\"", "task.sequences.1.name: '+x' is used by an earlier sequence"),
+    (
+        'task.sequences.1.positions=[0.3, "free", "free", 0.1]',
+        "task.sequences.1.positions: sequence 1 ('-x')",
+    ),
+    ('task.sequences.1.name="+x"', "task.sequences.1.name: '+x' is used by an earlier sequence"),
     ("output.samples_per_segment=7", "output.samples_per_segment: must be an even number >= 2, got 7"),
     ("motor=3", "motor: expected a table of keys, got 3"),
     ("guides.friction=-1", "guides.friction: must be >= 0, got -1"),
-    ("guides.lever_arm=\"0.01 mm\"", "guides.lever_arm: the guides jam"),
+    ('guides.lever_arm="0.01 mm"', "guides.lever_arm: the guides jam"),
     ("worm_gear.friction=10", "worm_gear.friction: 10 jams the worm"),
-    ("task.sequences.5.name=\"x\"", "--set task.sequences.5: no item '5' in a list of 2"),
+    ('task.sequences.5.name="x"', "--set task.sequences.5: no item '5' in a list of 2"),
     ("novalue", "--set 'novalue': expected dotted.key=value"),
 ]
 

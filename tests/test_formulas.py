@@ -11,7 +11,12 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from axisdyn.formulas.ballscrew import ball_screw_torque_factor, screw_ratio
-from axisdyn.formulas.guides import guide_friction, guide_reactions, guided_axial_force, guided_axial_force_on_branch
+from axisdyn.formulas.guides import (
+    guide_friction,
+    guide_reactions,
+    guided_axial_force,
+    guided_axial_force_on_branch,
+)
 from axisdyn.formulas.helix import friction_angle, helical_torque_factor, lead_angle
 from axisdyn.formulas.wormgear import is_self_locking, worm_ratio, worm_torque_factor
 
@@ -106,7 +111,9 @@ def test_eq26_is_the_positive_reactions_branch() -> None:
     assert int(branch) == 1
 
 
-def _implicit_residual(F: float, q: float, d: float, mu: float, lever: float, kp: float, km: float, n: float, f: float) -> float:
+def _implicit_residual(
+    F: float, q: float, d: float, mu: float, lever: float, kp: float, km: float, n: float, f: float
+) -> float:
     k = kp if d * F > 0 else km
     return F - q - d * mu * max(abs(n + k * F) / lever, abs(f))
 
@@ -144,4 +151,6 @@ def test_guided_force_scalar_and_array_agree() -> None:
     for i in range(13):
         sc, ks, bs = guided_axial_force(float(qs[i]), float(ds[i]), 0.1, 0.02, 0.003, 0.0025, 0.05, 2.0)
         assert float(sc) == vec[i] and float(ks) == kv[i] and int(bs) == bv[i]
-        assert float(guided_axial_force_on_branch(qs[i], ds[i], 0.1, 0.02, kv[i], 0.05, 2.0, bv[i])) == pytest.approx(vec[i], rel=1e-14)
+        assert float(guided_axial_force_on_branch(qs[i], ds[i], 0.1, 0.02, kv[i], 0.05, 2.0, bv[i])) == pytest.approx(
+            vec[i], rel=1e-14
+        )

@@ -112,7 +112,7 @@ def test_interpolating_case_matches_scipy(bc: str) -> None:
         ref = CubicSpline(t, q, bc_type=((1, v0), (2, a1)))
     tr = solve_3n(problem)
     ts = np.linspace(t[0], t[-1], 501)
-    q_, v_, a_, j_ = tr.at_time(ts)
+    q_, v_, a_, _ = tr.at_time(ts)
     for k, ours in enumerate((q_, v_, a_)):
         assert ours == pytest.approx(ref(ts, k), rel=1e-10, abs=1e-10)
 
@@ -172,10 +172,16 @@ def test_sampling_contains_every_knot_exactly() -> None:
     [
         (ThreeNProblem([0, 1, 2, 3], [0, None, 1, 2]), "need exactly 2 free position(s), got 1 (t=1 s)"),
         (ThreeNProblem([0, 1, 2, 3], [0, None, None, None]), "need exactly 2 free position(s), got 3"),
-        (ThreeNProblem([0, 2, 1, 3], [0, None, None, 1]), "times not strictly increasing: times[1] = 2 s, times[2] = 1 s"),
+        (
+            ThreeNProblem([0, 2, 1, 3], [0, None, None, 1]),
+            "times not strictly increasing: times[1] = 2 s, times[2] = 1 s",
+        ),
         (ThreeNProblem([0, 1, 1, 3], [0, None, None, 1]), "a zero-length segment"),
         (ThreeNProblem([0, 1, 2], [0, 1]), "3 times but 2 positions"),
-        (ThreeNProblem([0, 1, 2, 3], [0, 1, 2, 3], None, None, None, None), "0 end condition(s) need exactly -2"),
+        (
+            ThreeNProblem([0, 1, 2, 3], [0, 1, 2, 3], None, None, None, None),
+            "0 end condition(s) need exactly -2",
+        ),
     ],
 )
 def test_unsolvable_problems_say_why(problem: ThreeNProblem, message: str) -> None:

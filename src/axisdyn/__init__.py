@@ -34,7 +34,24 @@ _LAZY = {
     "load_config": "axisdyn.config.loader",
 }
 
-__all__ = sorted(_LAZY)
+__all__ = [  # noqa: RUF022 - grouped by layer
+    "Axis",
+    "AxisResult",
+    "AxialLoad",
+    "BallScrew",
+    "Coupling",
+    "Gearbox",
+    "LinearGuides",
+    "Motor",
+    "ParameterError",
+    "Sequence",
+    "Task",
+    "ThreeNProblem",
+    "Trajectory",
+    "WormGear",
+    "load_config",
+    "solve_3n",
+]
 
 if TYPE_CHECKING:
     from axisdyn.axis import Axis

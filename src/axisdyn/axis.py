@@ -149,10 +149,8 @@ class Axis:
         effort = force
         x, v, a = np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(qdd, dtype=float)
         for k, (st, inertia) in enumerate(zip(self.stages, self.shaft_inertias, strict=True)):
-            if forced is None:
-                s = np.where(effort * d >= 0, 1, -1).astype(np.int8)
-            else:
-                s = forced.power_flow[k]
+            # power flows forward where the stage's output effort acts along the motion
+            s = np.where(effort * d >= 0, 1, -1).astype(np.int8) if forced is None else forced.power_flow[k]
             factor = np.where(s > 0, st.effort_factor(+1), st.effort_factor(-1))
             effort_in = factor * effort
             locked = (s < 0) & (factor <= 0) & (effort != 0)

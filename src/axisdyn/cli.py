@@ -61,8 +61,13 @@ def _print_summary(project: Any, summary: dict[str, Any], out_dir: Path | None) 
         line += f", reflected mass m_eq = {ax['reflected_mass_kg']:.6g} kg"
     console.print(line)
     for name, st in ax["stages"].items():
-        eff = f"η = {st.get('efficiency_driving', float('nan')):.4f} driving, {st.get('efficiency_backdriven', float('nan')):.4f} back-driven"
-        lock = "  [red]SELF-LOCKING: the load cannot back-drive it; the motor must drive while decelerating[/red]" if st.get("self_locking") else ""
+        fwd, back = st.get("efficiency_driving", float("nan")), st.get("efficiency_backdriven", float("nan"))
+        eff = f"η = {fwd:.4f} driving, {back:.4f} back-driven"
+        lock = (
+            "  [red]SELF-LOCKING: the load cannot back-drive it; the motor must drive while decelerating[/red]"
+            if st.get("self_locking")
+            else ""
+        )
         console.print(f"  {name}: {eff}{lock}")
     table = Table(title="Motor, per sequence", show_lines=False)
     for col in ("sequence", "peak torque", "RMS torque", "max speed", "energy (net)", "drawn / returned"):
@@ -138,9 +143,14 @@ def calibrate(
     config: ConfigArg,
     key: Annotated[str, typer.Option(help="Dotted config key to solve for (SI value), e.g. motor.rotor_inertia.")],
     target: Annotated[float, typer.Option(help="Wanted value of the torque-law coefficient (SI).")],
-    bracket: Annotated[tuple[float, float], typer.Option(help="Search interval for the key's value (SI).")] = (0.0, 1.0),
+    bracket: Annotated[tuple[float, float], typer.Option(help="Search interval for the key's value (SI).")] = (
+        0.0,
+        1.0,
+    ),
     sequence: Annotated[int, typer.Option(help="Sequence number, from 0.")] = 0,
-    phase: Annotated[str, typer.Option(help="Phase whose law is matched: driving, backdriven, mixed, locked.")] = "driving",
+    phase: Annotated[
+        str, typer.Option(help="Phase whose law is matched: driving, backdriven, mixed, locked.")
+    ] = "driving",
     coefficient: Annotated[str, typer.Option(help="dynamic (A) or static (B).")] = "dynamic",
     overrides: SetOpt = None,
 ) -> None:
@@ -155,7 +165,12 @@ def calibrate(
 
     try:
         c = solve(
-            config, key, target, bracket=bracket, sequence=sequence, phase=phase,
+            config,
+            key,
+            target,
+            bracket=bracket,
+            sequence=sequence,
+            phase=phase,
             coefficient=coefficient,  # type: ignore[arg-type]
             overrides=overrides or [],
         )
@@ -177,7 +192,10 @@ def main() -> None:
     except Exception as exc:  # last resort; bad input is reported by the commands with exit 2
         if os.environ.get("AXISDYN_DEBUG"):
             raise
-        typer.echo(f"error: {type(exc).__name__}: {exc} (internal error; rerun with AXISDYN_DEBUG=1 to report it)", err=True)
+        typer.echo(
+            f"error: {type(exc).__name__}: {exc} (internal error; rerun with AXISDYN_DEBUG=1 to report it)",
+            err=True,
+        )
         sys.exit(1)
 
 

@@ -67,7 +67,7 @@ def build_summary(project: Project, results: list[AxisResult]) -> dict[str, Any]
         entry["knots"] = knots
         entry["peak_velocity"] = {"t": t_peak, "qd": v_peak}
         sequences.append(entry)
-    return _clean(
+    summary: dict[str, Any] = _clean(
         {
             "name": project.name,
             "config": project.source,
@@ -76,6 +76,7 @@ def build_summary(project: Project, results: list[AxisResult]) -> dict[str, Any]
             "sequences": sequences,
         }
     )
+    return summary
 
 
 def _slug(k: int, name: str) -> str:

@@ -57,7 +57,7 @@ def kinematics_figure(result: AxisResult, title: str | None = None) -> Figure:
     for ax, y, label in zip(axes, (m.q, m.qd, m.qdd), ("q [m]", "q̇ [m/s]", "q̈ [m/s²]"), strict=True):
         ax.plot(m.t, y, color="C0")
         ax.set_ylabel(label)
-    knots = m.t[m.knot_index] if m.knot_index is not None else []
+    knots = m.t[m.knot_index] if m.knot_index is not None else np.empty(0)
     for ax in axes:
         for tk in knots:
             ax.axvline(tk, color="0.6", lw=0.6, ls=":")

@@ -6,6 +6,8 @@ cubic in time on each segment, so energy balances close to rounding error.
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -30,7 +32,7 @@ def integrate(y: ArrayLike, t: ArrayLike, breaks: ArrayLike | None = None) -> fl
     t = np.asarray(t, dtype=float)
     idx = [0, t.size - 1] if breaks is None else sorted({0, t.size - 1, *np.asarray(breaks).tolist()})
     total = 0.0
-    for i0, i1 in zip(idx[:-1], idx[1:], strict=True):
+    for i0, i1 in pairwise(idx):
         seg_t = t[i0 : i1 + 1]
         if seg_t.size < 2:
             continue

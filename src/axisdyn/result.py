@@ -128,7 +128,7 @@ class AxisResult:
 
     @property
     def moving(self) -> NDArray[np.bool_]:
-        return self.motion.direction != 0
+        return np.asarray(self.motion.direction != 0)
 
     # --- integrals ---------------------------------------------------------------------------
     def integral(self, y: FloatArray) -> float:

@@ -11,7 +11,7 @@ _SUPERSCRIPT = {2: "²", 3: "³"}
 
 
 def _terminating(x: Fraction, digits: int = 6) -> bool:
-    return (x * 10**digits).denominator == 1
+    return bool((x * 10**digits).denominator == 1)
 
 
 def format_number(x: Fraction, max_denominator: int = 10**6, *, decimal: bool = False) -> str:
@@ -78,9 +78,15 @@ def trajectory_table(trajectory: Trajectory, *, exact: bool = True) -> str:
     lines += ["", "| τ [s] | q [m] | q̇ [m/s] | q̈ [m/s²] |", "|---|---|---|---|"]
     times = [s.t_start for s in trajectory.segments] + [trajectory.segments[-1].t_end]
     for t, q, v, a in zip(
-        times, trajectory.knot_positions, trajectory.knot_velocities, trajectory.knot_accelerations, strict=True
+        times,
+        trajectory.knot_positions,
+        trajectory.knot_velocities,
+        trajectory.knot_accelerations,
+        strict=True,
     ):
-        lines.append(f"| {format_number(t, decimal=True)} | {format_number(q)} | {format_number(v)} | {format_number(a)} |")
+        lines.append(
+            f"| {format_number(t, decimal=True)} | {format_number(q)} | {format_number(v)} | {format_number(a)} |"
+        )
     return "\n".join(lines) + "\n"
 
 

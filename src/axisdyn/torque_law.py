@@ -81,6 +81,30 @@ def _phase_name(regimes: list[int]) -> str:
     return "mixed"
 
 
+def _absorb_boundary_samples(result: AxisResult, samples: list[int], labels: list[tuple[int, ...]]) -> None:
+    """Give a lone sample that sits exactly on a phase boundary the label of its neighbour.
+
+    Where a stage's effort is exactly zero (e.g. q̈ = 0 with no friction load) several regimes give
+    the same torque; the tie would otherwise show as a one-sample phase. The neighbour's label is
+    taken only if the neighbour's law reproduces the sample's torque.
+    """
+    a, b = result.law_dynamic, result.law_static
+    qdd, torque = result.motion.qdd, result.motor_torque
+    for j in range(len(samples)):
+        before = labels[j - 1] if j > 0 and samples[j - 1] == samples[j] - 1 else None
+        after = labels[j + 1] if j + 1 < len(samples) and samples[j + 1] == samples[j] + 1 else None
+        if labels[j] in (before, after):
+            continue
+        i = samples[j]
+        for nb, label in ((i - 1, before), (i + 1, after)):
+            if label is None:
+                continue
+            predicted = a[nb] * qdd[i] + b[nb]
+            if abs(predicted - torque[i]) <= 1e-12 * (abs(torque[i]) + abs(a[nb] * qdd[i]) + abs(b[nb])) + 1e-300:
+                labels[j] = label
+                break
+
+
 def torque_laws(result: AxisResult) -> list[TorqueLaw]:
     """The laws of ``result``'s phases, in order of first appearance."""
     moving = result.moving
@@ -91,9 +115,12 @@ def torque_laws(result: AxisResult) -> list[TorqueLaw]:
         + [s.regime for s in chain.stages]
     ).T
     t = result.t
+    samples = [int(i) for i in np.flatnonzero(moving)]
+    labels = [tuple(int(v) for v in keys[i]) for i in samples]
+    _absorb_boundary_samples(result, samples, labels)
     groups: dict[tuple[int, ...], list[int]] = {}
-    for i in np.flatnonzero(moving):
-        groups.setdefault(tuple(int(v) for v in keys[i]), []).append(int(i))
+    for sample, label in zip(samples, labels, strict=True):
+        groups.setdefault(label, []).append(sample)
     laws = []
     n_st = len(chain.stages)
     for key, idx in groups.items():
@@ -104,7 +131,7 @@ def torque_laws(result: AxisResult) -> list[TorqueLaw]:
         spread = float(max(np.max(np.abs(a - a0)) / scale[0], np.max(np.abs(b - b0)) / scale[1]))
         runs: list[tuple[float, float]] = []
         start = prev = idx[0]
-        for i in idx[1:] + [-1]:
+        for i in [*idx[1:], -1]:
             if i != prev + 1:
                 runs.append((float(t[start]), float(t[prev])))
                 start = i

@@ -98,4 +98,9 @@ class Coupling:
         return 1.0
 
     def describe(self) -> dict[str, float | str | bool]:
-        return {"ratio": 1.0, "efficiency_driving": 1.0, "efficiency_backdriven": 1.0, "inertia": self.inertia}
+        return {
+            "ratio": 1.0,
+            "efficiency_driving": 1.0,
+            "efficiency_backdriven": 1.0,
+            "inertia": self.inertia,
+        }

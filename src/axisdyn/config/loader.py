@@ -152,7 +152,9 @@ def build(cfg: AxisConfig, source: str = "<config>") -> Project:
         pitch = w.axial_pitch if w.axial_pitch is not None else math.pi * (w.module or 0.0)
         if w.module is not None and w.module <= 0:
             raise ConfigError([f"worm_gear.module: must be > 0 m, got {w.module:g}"])
-        wheel_inertia = w.wheel_inertia if w.wheel_inertia is not None else disc_inertia(w.wheel_mass or 0.0, w.wheel_radius)
+        wheel_inertia = (
+            w.wheel_inertia if w.wheel_inertia is not None else disc_inertia(w.wheel_mass or 0.0, w.wheel_radius)
+        )
         gears.append(
             _build(
                 "worm_gear",

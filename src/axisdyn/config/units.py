@@ -39,7 +39,9 @@ def to_si(value: object, unit: str) -> float:
     ValueError: expected a quantity in m ([length]), got '5 kg' ([mass])
     """
     if isinstance(value, bool) or not isinstance(value, int | float | str):
-        raise ValueError(f"expected a number (SI, {unit}) or a quantity string such as '1 {unit}', got {_describe(value)}")
+        raise ValueError(
+            f"expected a number (SI, {unit}) or a quantity string such as '1 {unit}', got {_describe(value)}"
+        )
     if isinstance(value, int | float):
         return float(value)
     ureg = _registry()

@@ -91,4 +91,4 @@ def ball_screw_torque_factor(
     ct, st = np.cos(contact_angle), np.sin(contact_angle)
     numerator = ct * sa + s * friction * ca + s * (ball_radius / radius) * friction * st * ca
     denominator = ct * ca - s * friction * sa
-    return radius * numerator / denominator
+    return np.asarray(radius * numerator / denominator, dtype=float)

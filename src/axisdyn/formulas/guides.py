@@ -57,7 +57,8 @@ def guide_friction(friction: float, n_upper: ArrayLike, n_lower: ArrayLike) -> F
     >>> float(guide_friction(0.007, 15.0, -5.0))
     0.14
     """
-    return friction * (np.abs(np.asarray(n_upper, dtype=float)) + np.abs(np.asarray(n_lower, dtype=float)))
+    total = np.abs(np.asarray(n_upper, dtype=float)) + np.abs(np.asarray(n_lower, dtype=float))
+    return np.asarray(friction * total, dtype=float)
 
 
 def guided_axial_force(
@@ -167,4 +168,4 @@ def guided_axial_force_on_branch(
     dc = d * friction / lever_arm
     f0 = q + d * friction * np.abs(np.asarray(transverse_force, dtype=float))
     fb = (q + b * dc * n) / (1.0 - b * dc * k)
-    return np.where(b == 0, f0, fb)
+    return np.asarray(np.where(b == 0, f0, fb), dtype=float)

@@ -217,7 +217,8 @@ def solve_3n(problem: ThreeNProblem) -> Trajectory:
         if t[k] <= t[k - 1]:
             kind = "a zero-length segment" if t[k] == t[k - 1] else "times not strictly increasing"
             raise TrajectoryError(
-                f"{name}: {kind}: times[{k - 1}] = {float(t[k - 1]):g} s, times[{k}] = {float(t[k]):g} s", "times"
+                f"{name}: {kind}: times[{k - 1}] = {float(t[k - 1]):g} s, times[{k}] = {float(t[k]):g} s",
+                "times",
             )
     n = len(t) - 1
     h = [t[m + 1] - t[m] for m in range(n)]
@@ -262,7 +263,11 @@ def solve_3n(problem: ThreeNProblem) -> Trajectory:
     for k in range(1, n):  # C1 at interior knots: end of segment k-1 = start of segment k
         ea, eq = v_end(k - 1)
         sa, sq = v_start(k)
-        add({**ea, **{j: ea.get(j, 0) - c for j, c in sa.items()}}, {**eq, **{j: eq.get(j, 0) - c for j, c in sq.items()}}, Fraction(0))
+        add(
+            {**ea, **{j: ea.get(j, 0) - c for j, c in sa.items()}},
+            {**eq, **{j: eq.get(j, 0) - c for j, c in sq.items()}},
+            Fraction(0),
+        )
     if "start_acceleration" in ends:
         add({0: Fraction(1)}, {}, ends["start_acceleration"])
     if "end_acceleration" in ends:

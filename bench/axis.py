@@ -1,0 +1,85 @@
+"""Benchmark: the paper's axis chain on 10⁶ samples, and `axisdyn run` against bare imports.
+
+Prints ratios against baselines measured in the same run, on the same machine:
+  1. axis chain (load → guides → screw → worm → motor) per sample, against one numpy multiply-add
+     pass `a*x + b` over an array of the same size (goal ≤ 20×);
+  2. `Axis.simulate` (the chain plus the per-sample torque law, i.e. three chain passes);
+  3. wall time of `axisdyn run` on the example against `python -c "import numpy, matplotlib"`
+     (goal ≤ 2×), with and without figures.
+
+Run:  python bench/axis.py [--samples N] [--repeat R]
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "paper_r2t_axis2.toml"
+
+
+def best_of(fn: Callable[[], object], repeat: int) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def wall(cmd: list[str], repeat: int) -> float:
+    return best_of(lambda: subprocess.run(cmd, check=True, capture_output=True), repeat)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--samples", type=int, default=1_000_000)
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+
+    from axisdyn.config.loader import load_config
+    from axisdyn.trajectory.task import MotionSamples
+
+    project = load_config(EXAMPLE)
+    axis = project.axis
+    seq = project.task.sequences[0]
+    n_seg = len(seq.trajectory.segments)
+    motion = seq.sample(max(2, (args.samples // n_seg) // 2 * 2))
+    n = len(motion)
+    lf = axis.load.forces(motion)
+
+    x = np.random.default_rng(0).random(n)
+    base = best_of(lambda: 1.0009 * x + 0.5, args.repeat)
+    chain = best_of(lambda: axis._chain(lf, motion.q, motion.qd, motion.qdd, motion.direction, None), args.repeat)
+    full = best_of(lambda: axis.simulate(motion), args.repeat)
+    traj = best_of(lambda: seq.trajectory.at_time(motion.t), args.repeat)
+    assert isinstance(motion, MotionSamples)
+
+    print(f"samples: {n:,}")
+    print(f"numpy multiply-add a*x+b : {base * 1e9 / n:8.2f} ns/sample  (baseline)")
+    print(f"trajectory q, q̇, q̈, jerk  : {traj * 1e9 / n:8.2f} ns/sample  ratio {traj / base:6.1f}×")
+    print(f"axis chain               : {chain * 1e9 / n:8.2f} ns/sample  ratio {chain / base:6.1f}×  (goal ≤ 20×)")
+    print(f"Axis.simulate (+ law)    : {full * 1e9 / n:8.2f} ns/sample  ratio {full / base:6.1f}×")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        imports = wall([sys.executable, "-c", "import numpy, matplotlib"], args.repeat)
+        cli = [sys.executable, "-m", "axisdyn.cli", "run", str(EXAMPLE), "--out", tmp, "--quiet"]
+        run_nofig = wall([*cli, "--no-figures"], args.repeat)
+        run_fig = wall(cli, max(1, args.repeat // 2))
+        helpt = wall([sys.executable, "-m", "axisdyn.cli", "--help"], args.repeat)
+    print(f"python -c 'import numpy, matplotlib': {imports:6.3f} s  (baseline)")
+    print(f"axisdyn --help                       : {helpt:6.3f} s  ratio {helpt / imports:4.2f}×")
+    print(f"axisdyn run example --no-figures     : {run_nofig:6.3f} s  ratio {run_nofig / imports:4.2f}×  (goal ≤ 2×)")
+    print(f"axisdyn run example (6 PNG figures)  : {run_fig:6.3f} s  ratio {run_fig / imports:4.2f}×  (goal ≤ 2×)")
+
+
+if __name__ == "__main__":
+    main()
