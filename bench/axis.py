@@ -1,10 +1,14 @@
 """Benchmark: the paper's axis chain on 10⁶ samples, and `axisdyn run` against bare imports.
 
 Prints ratios against baselines measured in the same run, on the same machine:
-  1. axis chain (load → guides → screw → worm → motor) per sample, against one numpy multiply-add
-     pass `a*x + b` over an array of the same size (goal ≤ 20×);
-  2. `Axis.simulate` (the chain plus the per-sample torque law, i.e. three chain passes);
-  3. wall time of `axisdyn run` on the example against `python -c "import numpy, matplotlib"`
+  1. `Axis.simulate` — the whole chain (load → guides → screw → worm → motor) compiled to exact
+     piecewise-affine tables: motor torque and torque law (A, B) on every sample — against one numpy
+     multiply-add pass `a*x + b` over an array of the same size (goal ≤ 20×);
+  2. the same with every stage's series materialised (forces, torques, regimes, shaft motion, powers:
+     what timeseries.csv holds);
+  3. the sample-by-sample chain (`method="general"`, needed for loads that vary per sample) and the
+     trajectory evaluation, for reference;
+  4. wall time of `axisdyn run` on the example against `python -c "import numpy, matplotlib"`
      (goal ≤ 2×), with and without figures.
 
 Run:  python bench/axis.py [--samples N] [--repeat R]
@@ -54,20 +58,44 @@ def main() -> None:
     n_seg = len(seq.trajectory.segments)
     motion = seq.sample(max(2, (args.samples // n_seg) // 2 * 2))
     n = len(motion)
-    lf = axis.load.forces(motion)
 
     x = np.random.default_rng(0).random(n)
     base = best_of(lambda: 1.0009 * x + 0.5, args.repeat)
-    chain = best_of(lambda: axis._chain(lf, motion.q, motion.qd, motion.qdd, motion.direction, None), args.repeat)
-    full = best_of(lambda: axis.simulate(motion), args.repeat)
+    axis.simulate(motion)  # compiles the tables once (cached on the axis)
+    fast = best_of(lambda: axis.simulate(motion), args.repeat)
+
+    def materialise() -> None:
+        res = axis.simulate(motion)
+        for st in res.chain.stages:
+            for name in (
+                "effort_out",
+                "effort_in",
+                "power_flow",
+                "regime",
+                "speed_out",
+                "angle",
+                "speed",
+                "accel",
+                "shaft_inertia_torque",
+                "power_loss",
+            ):
+                getattr(st, name)
+        for name in ("load_force", "axial_force", "normal_upper", "normal_lower", "guide_branch"):
+            getattr(res.chain, name)
+
+    everything = best_of(materialise, args.repeat)
+    general = best_of(lambda: axis.simulate(motion, method="general"), args.repeat)
     traj = best_of(lambda: seq.trajectory.at_time(motion.t), args.repeat)
+    compile_time = best_of(lambda: type(axis.compiled)(axis, *axis.load.constant_coefficients()), args.repeat)
     assert isinstance(motion, MotionSamples)
 
     print(f"samples: {n:,}")
-    print(f"numpy multiply-add a*x+b : {base * 1e9 / n:8.2f} ns/sample  (baseline)")
-    print(f"trajectory q, q̇, q̈, jerk  : {traj * 1e9 / n:8.2f} ns/sample  ratio {traj / base:6.1f}×")
-    print(f"axis chain               : {chain * 1e9 / n:8.2f} ns/sample  ratio {chain / base:6.1f}×  (goal ≤ 20×)")
-    print(f"Axis.simulate (+ law)    : {full * 1e9 / n:8.2f} ns/sample  ratio {full / base:6.1f}×")
+    print(f"numpy multiply-add a*x+b        : {base * 1e9 / n:8.2f} ns/sample  (baseline)")
+    print(f"Axis.simulate: torque + law     : {fast * 1e9 / n:8.2f} ns/sample  ratio {fast / base:6.1f}×  (goal ≤ 20×)")
+    print(f"  + every stage series          : {everything * 1e9 / n:8.2f} ns/sample  ratio {everything / base:6.1f}×")
+    print(f"sample-by-sample chain + law    : {general * 1e9 / n:8.2f} ns/sample  ratio {general / base:6.1f}×")
+    print(f"trajectory q, q̇, q̈, jerk        : {traj * 1e9 / n:8.2f} ns/sample  ratio {traj / base:6.1f}×")
+    print(f"compiling the tables (once)     : {compile_time * 1e3:8.2f} ms")
 
     with tempfile.TemporaryDirectory() as tmp:
         imports = wall([sys.executable, "-c", "import numpy, matplotlib"], args.repeat)

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,8 +24,11 @@ from axisdyn.components.motor import Motor
 from axisdyn.components.stage import BACKDRIVEN, DRIVING, LOCKED, REST, Stage
 from axisdyn.errors import ParameterError
 from axisdyn.formulas.guides import guide_reactions, guided_axial_force, guided_axial_force_on_branch
-from axisdyn.result import AxisResult, ChainSolution, StageSeries
+from axisdyn.result import STAGE_FIELDS, AxisResult, ChainSolution
 from axisdyn.trajectory.task import MotionSamples
+
+if TYPE_CHECKING:
+    from axisdyn.compiled import CompiledChain
 
 FloatArray = NDArray[np.float64]
 
@@ -103,8 +108,27 @@ class Axis:
             raise AttributeError("reflected_mass needs a load with a constant mass")
         return float(mass) + sum(j * r**2 for j, r in zip(self.shaft_inertias, self.shaft_ratios, strict=True))
 
-    def simulate(self, motion: MotionSamples) -> AxisResult:
-        """Solve the chain on every sample of ``motion`` and read off the affine torque law per sample."""
+    @cached_property
+    def compiled(self) -> CompiledChain | None:
+        """The chain compiled to exact piecewise-affine tables, for loads with constant coefficients."""
+        coefficients = getattr(self.load, "constant_coefficients", None)
+        if coefficients is None:
+            return None
+        from axisdyn.compiled import CompiledChain
+
+        return CompiledChain(self, *coefficients())
+
+    def simulate(self, motion: MotionSamples, method: Literal["auto", "general"] = "auto") -> AxisResult:
+        """Solve the chain on every sample of ``motion`` and read off the affine torque law per sample.
+
+        ``method="auto"`` uses the compiled tables when the load allows it (same results, several
+        times faster); ``"general"`` solves the chain sample by sample.
+        """
+        if method == "auto" and self.compiled is not None:
+            from axisdyn.compiled import evaluate
+
+            chain, a, b = evaluate(self.compiled, motion)
+            return AxisResult(axis=self, motion=motion, chain=chain, law_dynamic=a, law_static=b)
         lf = self.load.forces(motion)
         sol = self._chain(lf, motion.q, motion.qd, motion.qdd, motion.direction, forced=None)
         regimes = Regimes(sol.guide_branch, tuple(s.power_flow for s in sol.stages))
@@ -115,6 +139,8 @@ class Axis:
         lf1 = LoadForces(static_q + lf.axial_per_qdd, lf.axial_per_qdd, lf.transverse, lf.moment)
         b = self._chain(lf0, motion.q, zero, zero, motion.direction, forced=regimes).motor_torque
         a = self._chain(lf1, motion.q, zero, one, motion.direction, forced=regimes).motor_torque - b
+        at_rest = motion.direction == 0  # no law applies at rest
+        a, b = np.where(at_rest, np.nan, a), np.where(at_rest, np.nan, b)
         return AxisResult(axis=self, motion=motion, chain=sol, law_dynamic=a, law_static=b)
 
     def _chain(
@@ -145,7 +171,15 @@ class Axis:
             )
         n_up, n_lo = guide_reactions(lf.moment + k_used * force, lf.transverse, g.lever_arm)
 
-        series: list[StageSeries] = []
+        arrays: dict[str, NDArray[np.generic]] = {
+            "load_force": lf.axial,
+            "transverse_force": lf.transverse,
+            "load_moment": lf.moment,
+            "axial_force": force,
+            "normal_upper": n_up,
+            "normal_lower": n_lo,
+            "guide_branch": np.asarray(branch, dtype=np.int8),
+        }
         effort = force
         x, v, a = np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(qdd, dtype=float)
         for k, (st, inertia) in enumerate(zip(self.stages, self.shaft_inertias, strict=True)):
@@ -163,19 +197,11 @@ class Axis:
             v_out = v
             x, v, a = st.ratio * x, st.ratio * v, st.ratio * a
             shaft_torque = inertia * a
-            series.append(StageSeries(st.name, effort, effort_in, s, regime, v_out, x, v, a, shaft_torque))
+            fields = (effort, effort_in, s, regime, v_out, x, v, a, shaft_torque)
+            arrays.update({f"stage{k}.{name}": val for name, val in zip(STAGE_FIELDS, fields, strict=True)})
             effort = effort_in + shaft_torque
-        return ChainSolution(
-            load_force=lf.axial,
-            transverse_force=lf.transverse,
-            load_moment=lf.moment,
-            axial_force=force,
-            normal_upper=n_up,
-            normal_lower=n_lo,
-            guide_branch=np.asarray(branch, dtype=np.int8),
-            stages=tuple(series),
-            motor_torque=effort,
-        )
+        arrays["motor_torque"] = effort
+        return ChainSolution.from_arrays(arrays, tuple(st.name for st in self.stages))
 
     def describe(self) -> dict[str, object]:
         """Derived constants of the chain: ratios, efficiencies, self-locking, reflected mass."""

@@ -88,6 +88,11 @@ class AxialLoad:
         """Force along +x the drive supplies at rest: against gravity and the external force, [N]."""
         return self.mass * self.gravity * math.sin(self.inclination) - self.external_force
 
+    def constant_coefficients(self) -> tuple[float, float, float, float]:
+        """(∂Q*/∂q̈, Q* at q̈ = 0, transverse force, moment): constant for this load, so the axis
+        can compile its chain (:mod:`axisdyn.compiled`)."""
+        return self.mass, self.static_axial_force, self.transverse_force, self.moment
+
     def forces(self, motion: MotionSamples) -> LoadForces:
         """Load on the samples of ``motion``."""
         qdd = np.asarray(motion.qdd, dtype=float)
