@@ -50,6 +50,7 @@ def main() -> None:
     args = ap.parse_args()
 
     from axisdyn.config.loader import load_config
+    from axisdyn.result import STAGE_FIELDS
     from axisdyn.trajectory.task import MotionSamples
 
     project = load_config(EXAMPLE)
@@ -67,18 +68,7 @@ def main() -> None:
     def materialise() -> None:
         res = axis.simulate(motion)
         for st in res.chain.stages:
-            for name in (
-                "effort_out",
-                "effort_in",
-                "power_flow",
-                "regime",
-                "speed_out",
-                "angle",
-                "speed",
-                "accel",
-                "shaft_inertia_torque",
-                "power_loss",
-            ):
+            for name in (*STAGE_FIELDS, "power_loss"):
                 getattr(st, name)
         for name in ("load_force", "axial_force", "normal_upper", "normal_lower", "guide_branch"):
             getattr(res.chain, name)
