@@ -1,0 +1,331 @@
+"""A serial chain of revolute and prismatic joints and its inverse dynamics.
+
+Each joint ``i`` moves link ``i`` relative to link ``i−1`` (link 0 is the base):
+
+    ``pose(link i) = pose(link i−1) · origin_i · motion_i(q_i) · post_i``
+
+``origin_i`` places the joint (URDF ``<origin>``), ``motion_i`` turns about or slides along ``axis_i``
+(a unit vector in the joint frame), and ``post_i`` is identity for URDF and the constant part of a
+Denavit–Hartenberg row. Link inertial data are in the link's frame. The joint frame is
+``pose(link i−1)·origin_i·motion_i(q_i)`` — for URDF the child link's frame, as in Pinocchio — and
+reaction wrenches are expressed there, about its origin.
+
+The numeric dynamics evaluate the Gibbs–Appell equations ``Q_i = ∂S/∂q̈_i`` (eqs. 2–3) in their
+recursive form: the partial derivatives of each link's centre-of-mass acceleration and angular
+acceleration with respect to q̈_i are the joint's partial velocities (z_i × (c − o_i), z_i), so
+``Q_i = Σ_k [M_k a_Ck · ∂a_Ck/∂q̈_i + (I_k ε_k + ω_k × I_k ω_k) · ∂ε_k/∂q̈_i]``, which a backward sum
+over the links evaluates in O(n) — the same numbers as recursive Newton–Euler, vectorised over
+states.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from axisdyn.errors import ParameterError
+from axisdyn.robot.spatial import axis_angle
+
+FloatArray = NDArray[np.float64]
+STANDARD_GRAVITY = 9.80665
+
+
+@dataclass(frozen=True)
+class Link:
+    """Mass [kg], centre of mass [m] and inertia tensor at the centre of mass [kg·m²], in the link frame."""
+
+    name: str
+    mass: float = 0.0
+    com: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    inertia: tuple[tuple[float, float, float], ...] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+    def __post_init__(self) -> None:
+        if not self.mass >= 0:
+            raise ParameterError(f"{self.name}.mass", f"must be >= 0 kg, got {self.mass:g}")
+        i = np.asarray(self.inertia, dtype=float)
+        if i.shape != (3, 3) or not np.allclose(i, i.T, rtol=1e-9, atol=1e-15):
+            raise ParameterError(f"{self.name}.inertia", "must be a symmetric 3×3 tensor")
+        ev = np.linalg.eigvalsh(i)
+        tol = 1e-12 * max(1.0, float(np.abs(ev).max()))
+        if ev.min() < -tol:
+            raise ParameterError(f"{self.name}.inertia", f"must be positive semi-definite, eigenvalues {ev.tolist()}")
+        a, b, c = np.sort(ev)
+        if c > a + b + tol:
+            raise ParameterError(
+                f"{self.name}.inertia",
+                f"principal moments {a:.6g}, {b:.6g}, {c:.6g} violate the triangle inequality (no body has them)",
+            )
+
+    @property
+    def inertia_matrix(self) -> FloatArray:
+        return np.asarray(self.inertia, dtype=float)
+
+    @property
+    def com_vector(self) -> FloatArray:
+        return np.asarray(self.com, dtype=float)
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A revolute or prismatic joint with the link it moves."""
+
+    name: str
+    type: Literal["revolute", "prismatic"]
+    origin: FloatArray  # 4×4
+    axis: FloatArray  # unit 3-vector in the joint frame
+    link: Link
+    post: FloatArray = field(default_factory=lambda: np.eye(4))
+    lower: float | None = None
+    upper: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.type not in ("revolute", "prismatic"):
+            raise ParameterError(f"{self.name}.type", f"must be 'revolute' or 'prismatic', got {self.type!r}")
+        ax = np.asarray(self.axis, dtype=float)
+        norm = float(np.linalg.norm(ax))
+        if ax.shape != (3,) or norm == 0:
+            raise ParameterError(
+                f"{self.name}.axis", f"must be a non-zero 3-vector, got {np.asarray(self.axis).tolist()}"
+            )
+        object.__setattr__(self, "axis", ax / norm)
+
+    @property
+    def revolute(self) -> bool:
+        return self.type == "revolute"
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Batched kinematics of every link, base-frame quantities, shapes (N, n, …)."""
+
+    rotation: FloatArray  # link frames (N, n, 3, 3)
+    joint_rotation: FloatArray  # joint frames (N, n, 3, 3)
+    joint_origin: FloatArray  # o_i (N, n, 3)
+    joint_axis: FloatArray  # z_i (N, n, 3)
+    com: FloatArray  # c_i (N, n, 3)
+    omega: FloatArray
+    epsilon: FloatArray
+    accel_com: FloatArray
+    accel_origin: FloatArray  # acceleration of the point of link i at o_i
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """Joint forces and the wrenches transmitted at every joint."""
+
+    torque: FloatArray  # (N, n)
+    force: FloatArray  # reaction force on link i from link i−1, joint frame (N, n, 3)
+    moment: FloatArray  # reaction moment about the joint origin, joint frame (N, n, 3)
+
+
+@dataclass(frozen=True)
+class SerialRobot:
+    """A serial chain, base to tip; gravity is a base-frame vector [m/s²]."""
+
+    name: str
+    joints: tuple[Joint, ...]
+    gravity: tuple[float, float, float] = (0.0, 0.0, -STANDARD_GRAVITY)
+
+    def __post_init__(self) -> None:
+        if not self.joints:
+            raise ParameterError("joints", "a robot needs at least one revolute or prismatic joint")
+        names = [j.name for j in self.joints]
+        dup = {n for n in names if names.count(n) > 1}
+        if dup:
+            raise ParameterError("joints", f"joint names must be unique, repeated: {sorted(dup)}")
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+    @property
+    def joint_names(self) -> list[str]:
+        return [j.name for j in self.joints]
+
+    def joint_index(self, name: str) -> int:
+        try:
+            return self.joint_names.index(name)
+        except ValueError:
+            raise ParameterError("joint", f"no joint named {name!r}; joints are {self.joint_names}") from None
+
+    def link_index(self, name: str) -> int:
+        names = [j.link.name for j in self.joints]
+        if name not in names:
+            raise ParameterError("link", f"no moving link named {name!r}; links are {names}")
+        return names.index(name)
+
+    # -- shapes ----------------------------------------------------------------------------------
+    def _states(self, *arrays: ArrayLike) -> tuple[tuple[FloatArray, ...], bool]:
+        out = []
+        single = False
+        for a in arrays:
+            x = np.asarray(a, dtype=float)
+            if x.ndim == 1:
+                single = True
+                x = x[None, :]
+            if x.ndim != 2 or x.shape[1] != self.dof:
+                raise ValueError(f"states must have shape ({self.dof},) or (N, {self.dof}), got {np.shape(a)}")
+            out.append(x)
+        n = {x.shape[0] for x in out}
+        if len(n) > 1:
+            raise ValueError(f"q, qd, qdd must have the same number of states, got {sorted(n)}")
+        return tuple(out), single
+
+    # -- kinematics --------------------------------------------------------------------------------
+    def kinematics(self, q: FloatArray, qd: FloatArray, qdd: FloatArray, base_accel: FloatArray) -> Kinematics:
+        """Forward recursion over the links (vectorised over the N states)."""
+        n_s, n = q.shape[0], self.dof
+        shape3 = (n_s, n, 3)
+        rot, jrot = np.empty((n_s, n, 3, 3)), np.empty((n_s, n, 3, 3))
+        o, z, c = np.empty(shape3), np.empty(shape3), np.empty(shape3)
+        om, ep, ac, ao = np.empty(shape3), np.empty(shape3), np.empty(shape3), np.empty(shape3)
+        r_prev = np.broadcast_to(np.eye(3), (n_s, 3, 3))
+        p_prev = np.zeros((n_s, 3))
+        w = np.zeros((n_s, 3))
+        e = np.zeros((n_s, 3))
+        a_ref = np.broadcast_to(base_accel, (n_s, 3)).astype(float)
+        ref = np.zeros((n_s, 3))
+        for i, jt in enumerate(self.joints):
+            r_origin = r_prev @ jt.origin[:3, :3]
+            p_origin = p_prev + r_prev @ jt.origin[:3, 3]
+            zi = r_origin @ jt.axis
+            if jt.revolute:
+                r_joint = r_origin @ axis_angle(jt.axis, q[:, i])
+                p_joint = p_origin
+            else:
+                r_joint = r_origin
+                p_joint = p_origin + zi * q[:, i : i + 1]
+            # acceleration of the point of link i−1 at the joint origin
+            d = p_joint - ref
+            a_prev_pt = a_ref + np.cross(e, d) + np.cross(w, np.cross(w, d))
+            if jt.revolute:
+                a_joint = a_prev_pt
+                e = e + zi * qdd[:, i : i + 1] + np.cross(w, zi * qd[:, i : i + 1])
+                w = w + zi * qd[:, i : i + 1]
+            else:
+                a_joint = a_prev_pt + zi * qdd[:, i : i + 1] + 2.0 * np.cross(w, zi * qd[:, i : i + 1])
+            r_link = r_joint @ jt.post[:3, :3]
+            p_link = p_joint + r_joint @ jt.post[:3, 3]
+            ci = p_link + r_link @ jt.link.com_vector
+            dc = ci - p_joint
+            rot[:, i], jrot[:, i], o[:, i], z[:, i], c[:, i] = r_link, r_joint, p_joint, zi, ci
+            om[:, i], ep[:, i], ao[:, i] = w, e, a_joint
+            ac[:, i] = a_joint + np.cross(e, dc) + np.cross(w, np.cross(w, dc))
+            r_prev, p_prev, ref, a_ref = r_link, p_link, p_joint, a_joint
+        return Kinematics(rot, jrot, o, z, c, om, ep, ac, ao)
+
+    def _solve(self, q: FloatArray, qd: FloatArray, qdd: FloatArray, gravity: bool) -> Dynamics:
+        g = np.asarray(self.gravity, dtype=float) if gravity else np.zeros(3)
+        kin = self.kinematics(q, qd, qdd, -g)  # gravity as an upward acceleration of the base
+        n_s, n = q.shape[0], self.dof
+        torque = np.empty((n_s, n))
+        f_rx, n_rx = np.empty((n_s, n, 3)), np.empty((n_s, n, 3))
+        f_next = np.zeros((n_s, 3))
+        n_next = np.zeros((n_s, 3))
+        o_next = np.zeros((n_s, 3))
+        for i in range(n - 1, -1, -1):
+            lk = self.joints[i].link
+            r = kin.rotation[:, i]
+            inertia = r @ lk.inertia_matrix @ np.swapaxes(r, 1, 2)
+            w, e = kin.omega[:, i], kin.epsilon[:, i]
+            force = lk.mass * kin.accel_com[:, i]
+            moment = np.einsum("nij,nj->ni", inertia, e) + np.cross(w, np.einsum("nij,nj->ni", inertia, w))
+            oi = kin.joint_origin[:, i]
+            f_i = force + f_next
+            n_i = moment + np.cross(kin.com[:, i] - oi, force) + n_next + np.cross(o_next - oi, f_next)
+            zi = kin.joint_axis[:, i]
+            torque[:, i] = np.einsum("ni,ni->n", zi, n_i if self.joints[i].revolute else f_i)
+            rj = kin.joint_rotation[:, i]
+            f_rx[:, i] = np.einsum("nji,nj->ni", rj, f_i)
+            n_rx[:, i] = np.einsum("nji,nj->ni", rj, n_i)
+            f_next, n_next, o_next = f_i, n_i, oi
+        return Dynamics(torque, f_rx, n_rx)
+
+    # -- public dynamics ----------------------------------------------------------------------------
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, gravity: bool = True) -> FloatArray:
+        """Joint forces/torques the actuators must deliver (RNEA convention: gravity included unless
+        ``gravity=False``), for one state (n,) or a trajectory (N, n)."""
+        (qa, qda, qdda), single = self._states(q, qd, qdd)
+        tau = self._solve(qa, qda, qdda, gravity).torque
+        return tau[0] if single else tau
+
+    def inertial_forces(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> FloatArray:
+        """Q_i = ∂S/∂q̈_i, the generalized inertia forces of eq. (2) (no gravity)."""
+        return self.inverse_dynamics(q, qd, qdd, gravity=False)
+
+    def gravity_forces(self, q: ArrayLike) -> FloatArray:
+        """Q_g, the generalized gravitational forces the actuators hold (eq. 1)."""
+        qa = np.asarray(q, dtype=float)
+        zero = np.zeros_like(qa)
+        return self.inverse_dynamics(qa, zero, zero, gravity=True)
+
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """M(q), (n, n) or (N, n, n): column j is the inertial force of a unit q̈_j at rest."""
+        qa = np.atleast_2d(np.asarray(q, dtype=float))
+        out = np.empty((qa.shape[0], self.dof, self.dof))
+        zero = np.zeros_like(qa)
+        for j in range(self.dof):
+            unit = zero.copy()
+            unit[:, j] = 1.0
+            out[:, :, j] = self._solve(qa, zero, unit, gravity=False).torque
+        return out[0] if np.ndim(q) == 1 else out
+
+    def reaction_wrenches(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, gravity: bool = True
+    ) -> tuple[FloatArray, FloatArray]:
+        """Force and moment that link i−1 exerts on link i at joint i (eqs. 24–25), in the joint frame
+        about its origin: shapes (n, 3) or (N, n, 3)."""
+        (qa, qda, qdda), single = self._states(q, qd, qdd)
+        dyn = self._solve(qa, qda, qdda, gravity)
+        return (dyn.force[0], dyn.moment[0]) if single else (dyn.force, dyn.moment)
+
+    def jacobian(self, q: ArrayLike, link: str, point: ArrayLike = (0.0, 0.0, 0.0)) -> FloatArray:
+        """Geometric Jacobian (6, n) in the base frame of ``point`` (link frame) of ``link``:
+        rows 0–2 linear velocity, 3–5 angular velocity."""
+        qa = np.asarray(q, dtype=float)[None, :]
+        k = self.link_index(link)
+        zero = np.zeros_like(qa)
+        kin = self.kinematics(qa, zero, zero, np.zeros(3))
+        p = kin.rotation[0, k] @ np.asarray(point, dtype=float) + self._link_origin(kin, k)
+        jac = np.zeros((6, self.dof))
+        for i in range(k + 1):
+            zi, oi = kin.joint_axis[0, i], kin.joint_origin[0, i]
+            if self.joints[i].revolute:
+                jac[:3, i] = np.cross(zi, p - oi)
+                jac[3:, i] = zi
+            else:
+                jac[:3, i] = zi
+        return jac
+
+    def _link_origin(self, kin: Kinematics, k: int) -> FloatArray:
+        jt = self.joints[k]
+        return np.asarray(kin.joint_origin[0, k] + kin.joint_rotation[0, k] @ jt.post[:3, 3])
+
+    def handling_forces(
+        self,
+        q: ArrayLike,
+        link: str,
+        force: ArrayLike,
+        moment: ArrayLike = (0.0, 0.0, 0.0),
+        point: ArrayLike = (0.0, 0.0, 0.0),
+    ) -> FloatArray:
+        """Q_SU of eq. (1): generalized forces the actuators supply against an external wrench
+        (force [N] at ``point`` of ``link``, moment [N·m], both in the base frame):
+        ``Q_SU = −Jᵀ·[f; m]``."""
+        jac = self.jacobian(q, link, point)
+        w = np.concatenate([np.asarray(force, dtype=float), np.asarray(moment, dtype=float)])
+        return np.asarray(-jac.T @ w)
+
+    def link_poses(self, q: ArrayLike) -> FloatArray:
+        """4×4 poses of the moving links (n, 4, 4) at one configuration."""
+        qa = np.asarray(q, dtype=float)[None, :]
+        zero = np.zeros_like(qa)
+        kin = self.kinematics(qa, zero, zero, np.zeros(3))
+        out = np.tile(np.eye(4), (self.dof, 1, 1))
+        for k in range(self.dof):
+            out[k, :3, :3] = kin.rotation[0, k]
+            out[k, :3, 3] = self._link_origin(kin, k)
+        return out

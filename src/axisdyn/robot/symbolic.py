@@ -1,0 +1,190 @@
+"""The Gibbs–Appell equations in symbols: acceleration energy S (eq. 3) and Q_i = ∂S/∂q̈_i (eq. 2).
+
+For each link, with ε the angular acceleration, ω the angular velocity, a_C the acceleration of the
+centre of mass and I_C the ("axial") inertia tensor at it, all in the base frame,
+
+    S_i = ½ M_i a_C·a_C + ½ ε·I_C ε + ε·(ω × I_C ω)  (+ terms free of q̈, which no force depends on).
+
+The kinematics are built by the same recursion as the numeric model, in SymPy matrices; nothing is
+simplified (that is what makes symbolic dynamics slow), but numbers that are whole are kept exact so
+that the R2T example prints as eq. (4). The numeric path is compiled from these expressions with
+common-subexpression elimination (:meth:`GibbsAppell.compile`).
+
+References
+----------
+.. [1] Schonstein & Negrean (2017), eqs. (2)–(5).
+.. [2] Desloge, E. A. (1988). The Gibbs–Appell equations of motion. Am. J. Phys. 56, 841–846.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from axisdyn.robot.model import SerialRobot
+
+
+def _num(x: float) -> sp.Expr:
+    r = round(float(x))
+    return sp.Integer(r) if abs(float(x) - r) < 1e-14 else sp.Float(float(x), 15)
+
+
+def _mat(a: np.ndarray) -> sp.Matrix:
+    return sp.Matrix(a.shape[0], a.shape[1] if a.ndim > 1 else 1, [_num(v) for v in np.ravel(a)])
+
+
+def _axis_angle(axis: sp.Matrix, angle: sp.Symbol) -> sp.Matrix:
+    k = sp.Matrix([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return sp.eye(3) + sp.sin(angle) * k + (1 - sp.cos(angle)) * (k * k)
+
+
+def _reduce_trig(expr: sp.Expr, angles: list[sp.Symbol]) -> sp.Expr:
+    """sin²q → 1 − cos²q for every joint angle, then expand: removes sin² + cos² pairs cheaply
+    (a full ``trigsimp`` costs minutes on a 6-joint chain)."""
+    for a in angles:
+        expr = sp.expand(expr.subs(sp.sin(a) ** 2, 1 - sp.cos(a) ** 2))
+    return expr
+
+
+@dataclass(frozen=True)
+class GibbsAppell:
+    """The symbolic result for a robot.
+
+    Attributes
+    ----------
+    q, qd, qdd : tuple of Symbol
+        Generalized coordinates, velocities, accelerations.
+    link_energy : tuple of Expr
+        S_i per link.
+    energy : Expr
+        S = Σ S_i.
+    inertial : tuple of Expr
+        Q_i = ∂S/∂q̈_i (eq. 2).
+    gravity : tuple of Expr
+        Q_g,i = ∂V/∂q_i with V = −Σ M_k g·c_k: what the actuators hold against gravity.
+    """
+
+    robot: SerialRobot
+    q: tuple[sp.Symbol, ...]
+    qd: tuple[sp.Symbol, ...]
+    qdd: tuple[sp.Symbol, ...]
+    link_energy: tuple[sp.Expr, ...]
+    energy: sp.Expr
+    inertial: tuple[sp.Expr, ...]
+    gravity: tuple[sp.Expr, ...]
+    expanded: bool = True
+
+    def compile(self) -> Callable[..., np.ndarray]:
+        """A numpy function ``f(q, qd, qdd, gravity=True)`` for states of shape (n,) or (N, n)."""
+        args = [*self.q, *self.qd, *self.qdd]
+        inert = sp.lambdify(args, list(self.inertial), modules="numpy", cse=True)
+        grav = sp.lambdify(list(self.q), list(self.gravity), modules="numpy", cse=True)
+        n = len(self.q)
+
+        def evaluate(q: Any, qd: Any, qdd: Any, gravity: bool = True) -> np.ndarray:
+            qa, qda, qdda = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
+            cols = [qa[:, i] for i in range(n)] + [qda[:, i] for i in range(n)] + [qdda[:, i] for i in range(n)]
+            shape = (qa.shape[0],)
+            out = np.stack([np.broadcast_to(v, shape) for v in inert(*cols)], axis=1)
+            if gravity:
+                out = out + np.stack([np.broadcast_to(v, shape) for v in grav(*cols[:n])], axis=1)
+            return out[0] if np.ndim(q) == 1 else out
+
+        return evaluate
+
+    def text(self) -> str:
+        form = "" if self.expanded else " (nested form; expanding it would take minutes)"
+        lines = [
+            f"Acceleration energy of {self.robot.name} (Gibbs–Appell, eq. 3){form}:",
+            f"S = {sp.sstr(self.energy)}",
+            "",
+        ]
+        for name, qi in zip(self.robot.joint_names, self.inertial, strict=True):
+            lines.append(f"Q_{name} = ∂S/∂q̈_{name} = {sp.sstr(qi)}")
+        lines.append("")
+        for name, gi in zip(self.robot.joint_names, self.gravity, strict=True):
+            lines.append(f"Q_g,{name} = {sp.sstr(gi)}")
+        return "\n".join(lines)
+
+    def latex(self) -> str:
+        lines = [f"S = {sp.latex(self.energy)}"]
+        for name, qi in zip(self.robot.joint_names, self.inertial, strict=True):
+            lines.append(f"Q_{{{name}}} = {sp.latex(qi)}")
+        for name, gi in zip(self.robot.joint_names, self.gravity, strict=True):
+            lines.append(f"Q_{{g,{name}}} = {sp.latex(gi)}")
+        return "\n\n".join(lines)
+
+
+#: Above this many operations in the unexpanded S, multiplying it out would take minutes
+#: (a general 3R arm: 2·10⁴ operations, 17 000 terms, 5 min); below it, seconds.
+EXPAND_LIMIT = 2000
+
+
+def derive(robot: SerialRobot, *, expand: bool | None = None) -> GibbsAppell:
+    """Derive S and Q_i for ``robot``.
+
+    ``expand=True`` multiplies S out (and removes sin² + cos² pairs) so that its coefficients read
+    as in eq. (4); ``False`` keeps the nested form the recursion builds, which is as exact, compiles
+    just as well and is much faster for long chains. ``None`` expands when S is small
+    (:data:`EXPAND_LIMIT` operations).
+    """
+    names = robot.joint_names
+    q = tuple(sp.Symbol(f"q_{nm}", real=True) for nm in names)
+    qd = tuple(sp.Symbol(f"qd_{nm}", real=True) for nm in names)
+    qdd = tuple(sp.Symbol(f"qdd_{nm}", real=True) for nm in names)
+    r_prev = sp.eye(3)
+    p_prev = sp.zeros(3, 1)
+    w = sp.zeros(3, 1)
+    e = sp.zeros(3, 1)
+    a_ref = sp.zeros(3, 1)
+    ref = sp.zeros(3, 1)
+    g = _mat(np.asarray(robot.gravity, dtype=float))
+    energies = []
+    potential = sp.Integer(0)
+    for i, jt in enumerate(robot.joints):
+        r_origin = r_prev * _mat(jt.origin[:3, :3])
+        p_origin = p_prev + r_prev * _mat(jt.origin[:3, 3])
+        axis = _mat(jt.axis)
+        zi = r_origin * axis
+        if jt.revolute:
+            r_joint = r_origin * _axis_angle(axis, q[i])
+            p_joint = p_origin
+        else:
+            r_joint = r_origin
+            p_joint = p_origin + zi * q[i]
+        d = p_joint - ref
+        a_prev_pt = a_ref + e.cross(d) + w.cross(w.cross(d))
+        if jt.revolute:
+            a_joint = a_prev_pt
+            e = e + zi * qdd[i] + w.cross(zi * qd[i])
+            w = w + zi * qd[i]
+        else:
+            a_joint = a_prev_pt + zi * qdd[i] + 2 * w.cross(zi * qd[i])
+        r_link = r_joint * _mat(jt.post[:3, :3])
+        p_link = p_joint + r_joint * _mat(jt.post[:3, 3])
+        com = p_link + r_link * _mat(jt.link.com_vector)
+        dc = com - p_joint
+        a_c = a_joint + e.cross(dc) + w.cross(w.cross(dc))
+        inertia = r_link * _mat(jt.link.inertia_matrix) * r_link.T
+        m = _num(jt.link.mass)
+        s_i = m * (a_c.T * a_c)[0] / 2 + (e.T * inertia * e)[0] / 2 + (e.T * w.cross(inertia * w))[0]
+        energies.append(s_i)
+        potential -= m * (g.T * com)[0]
+        r_prev, p_prev, ref, a_ref = r_link, p_link, p_joint, a_joint
+    energy = sp.Add(*energies)
+    if expand is None:
+        expand = sp.count_ops(energy) <= EXPAND_LIMIT
+    if expand:
+        angles = [q[i] for i, jt in enumerate(robot.joints) if jt.revolute]
+        energy = _reduce_trig(sp.expand(energy), angles)
+        energies = [_reduce_trig(sp.expand(x), angles) for x in energies]
+    inertial = tuple(sp.diff(energy, x) for x in qdd)
+    gravity = tuple(sp.diff(potential, x) for x in q)
+    if expand:
+        inertial = tuple(sp.expand(x) for x in inertial)
+        gravity = tuple(sp.expand(x) for x in gravity)
+    return GibbsAppell(robot, q, qd, qdd, tuple(energies), energy, inertial, gravity, bool(expand))
