@@ -58,3 +58,14 @@ def random_urdf(seed: int, n_moving: int = 6, fixed: bool = True) -> tuple[str, 
         )
     parts.append("</robot>")
     return "\n".join(parts), types
+
+
+def pinocchio_q(model, q: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """Our joint angles as Pinocchio's configuration: continuous joints are (cos, sin) pairs."""
+    out = []
+    for k in range(1, model.njoints):
+        if model.nqs[k] == 2:
+            out += [np.cos(q[k - 1]), np.sin(q[k - 1])]
+        else:
+            out.append(q[k - 1])
+    return np.array(out)

@@ -8,11 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
-from sympy.physics import mechanics as me
 
 from axisdyn.config.loader import ConfigError
 from axisdyn.robot.files import load_robot, parse_urdf, robot_from_dict
-from axisdyn.robot.model import SerialRobot
+from axisdyn.robot.kane import kane_inverse_dynamics
 from axisdyn.robot.symbolic import derive
 
 from .conftest import ROOT
@@ -83,79 +82,6 @@ def test_r2t_eq5_and_eq6() -> None:
     assert robot.inverse_dynamics(q, qd, qdd)[:, 1] == pytest.approx(3.6824 * qdd[:, 1], rel=1e-12)
 
 
-def _kane_inverse_dynamics(robot: SerialRobot, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-    """An independent model: sympy.physics.mechanics' KanesMethod on the same chain, no gravity."""
-    n = robot.dof
-    qs = me.dynamicsymbols(f"q0:{n}")
-    us = me.dynamicsymbols(f"u0:{n}")
-    frame = me.ReferenceFrame("N")
-    origin = me.Point("O")
-    origin.set_vel(frame, 0)
-    parent_frame, parent_point = frame, origin
-    bodies = []
-    for i, jt in enumerate(robot.joints):
-        a = me.ReferenceFrame(f"A{i}")
-        a.orient_explicit(parent_frame, sp.Matrix(jt.origin[:3, :3]))
-        p_joint = parent_point.locatenew(
-            f"J{i}",
-            sum(
-                (
-                    float(jt.origin[k, 3]) * parent_frame.x
-                    if k == 0
-                    else float(jt.origin[k, 3]) * (parent_frame.y if k == 1 else parent_frame.z)
-                    for k in range(3)
-                ),
-                me.Vector(0),
-            ),
-        )
-        axis = float(jt.axis[0]) * a.x + float(jt.axis[1]) * a.y + float(jt.axis[2]) * a.z
-        b = me.ReferenceFrame(f"B{i}")
-        if jt.revolute:
-            b.orient_axis(a, axis, qs[i])
-            b.set_ang_vel(a, us[i] * axis)
-            p_link = p_joint
-        else:
-            b.orient_axis(a, axis, 0)
-            p_link = p_joint.locatenew(f"P{i}", qs[i] * axis)
-        p_link.set_vel(
-            frame,
-            p_link.pos_from(origin)
-            .dt(frame)
-            .subs({sp.diff(x, me.dynamicsymbols._t): u for x, u in zip(qs, us, strict=True)}),
-        )
-        com_v = jt.link.com_vector
-        com = p_link.locatenew(f"C{i}", float(com_v[0]) * b.x + float(com_v[1]) * b.y + float(com_v[2]) * b.z)
-        com.set_vel(
-            frame,
-            com.pos_from(origin)
-            .dt(frame)
-            .subs({sp.diff(x, me.dynamicsymbols._t): u for x, u in zip(qs, us, strict=True)}),
-        )
-        inertia = me.inertia(
-            b,
-            *[
-                float(v)
-                for v in (
-                    jt.link.inertia_matrix[0, 0],
-                    jt.link.inertia_matrix[1, 1],
-                    jt.link.inertia_matrix[2, 2],
-                    jt.link.inertia_matrix[0, 1],
-                    jt.link.inertia_matrix[1, 2],
-                    jt.link.inertia_matrix[0, 2],
-                )
-            ],
-        )
-        bodies.append(me.RigidBody(f"L{i}", com, b, float(jt.link.mass), (inertia, com)))
-        parent_frame, parent_point = b, p_link
-    kane = me.KanesMethod(
-        frame, q_ind=qs, u_ind=us, kd_eqs=[sp.diff(x, me.dynamicsymbols._t) - u for x, u in zip(qs, us, strict=True)]
-    )
-    _, frstar = kane.kanes_equations(bodies, [])
-    udots = [sp.diff(u, me.dynamicsymbols._t) for u in us]
-    f = sp.lambdify([*qs, *us, *udots], list(-frstar), modules="numpy")
-    return np.array([np.array(f(*q[k], *qd[k], *qdd[k]), dtype=float).ravel() for k in range(q.shape[0])])
-
-
 @pytest.mark.parametrize("robot_source", ["r2t", "arm3"])
 def test_symbolic_q_equals_kanes_method(robot_source: str) -> None:
     robot = load_robot(R2T) if robot_source == "r2t" else robot_from_dict(ARM3)
@@ -163,7 +89,7 @@ def test_symbolic_q_equals_kanes_method(robot_source: str) -> None:
     compiled = ga.compile()
     rng = np.random.default_rng(5)
     q, qd, qdd = (rng.uniform(-1.5, 1.5, (6, robot.dof)) for _ in range(3))
-    kane = _kane_inverse_dynamics(robot, q, qd, qdd)
+    kane = kane_inverse_dynamics(robot)(q, qd, qdd)
     ours = compiled(q, qd, qdd, gravity=False)
     assert ours == pytest.approx(kane, rel=1e-9, abs=1e-12)
     assert robot.inverse_dynamics(q, qd, qdd, gravity=False) == pytest.approx(kane, rel=1e-9, abs=1e-12)
@@ -225,8 +151,8 @@ def test_scalar_and_trajectory_shapes_agree() -> None:
     rng = np.random.default_rng(9)
     q, qd, qdd = (rng.uniform(-1, 1, (8, 3)) for _ in range(3))
     batch = robot.inverse_dynamics(q, qd, qdd)
-    for k in range(8):
-        assert np.array_equal(robot.inverse_dynamics(q[k], qd[k], qdd[k]), batch[k])
+    for k in range(8):  # equal to rounding: BLAS may group the 3×3 products differently for one state
+        assert robot.inverse_dynamics(q[k], qd[k], qdd[k]) == pytest.approx(batch[k], rel=1e-13, abs=1e-13)
     with pytest.raises(ValueError, match=r"shape \(3,\) or \(N, 3\)"):
         robot.inverse_dynamics(np.zeros(2), np.zeros(2), np.zeros(2))
 
@@ -307,3 +233,20 @@ def test_dh_with_origin_rejected(tmp_path: Path) -> None:
     cfg.write_text('[[joints]]\nname = "a"\ntype = "revolute"\ndh = { a = 1 }\naxis = [1, 0, 0]\nlink = { mass = 1 }\n')
     with pytest.raises(ConfigError, match="give either dh or origin/axis"):
         load_robot(cfg)
+
+
+@pytest.mark.parametrize("robot_source", ["r2t", "arm3"])
+def test_q_is_the_derivative_of_s(robot_source: str) -> None:
+    robot = load_robot(R2T) if robot_source == "r2t" else robot_from_dict(ARM3)
+    ga = derive(robot, expand=robot_source == "r2t")
+    if robot_source == "r2t":
+        for x, qi in zip(ga.qdd, ga.inertial, strict=True):
+            assert sp.expand(sp.diff(ga.energy, x) - qi) == 0
+        return
+    args = [*ga.q, *ga.qd, *ga.qdd]
+    by_diff = sp.lambdify(args, [sp.diff(ga.energy, x) for x in ga.qdd], modules="numpy")
+    rng = np.random.default_rng(4)
+    state = rng.uniform(-1, 1, 9)
+    assert np.array(by_diff(*state), dtype=float) == pytest.approx(
+        ga.compile()(state[:3], state[3:6], state[6:], gravity=False), rel=1e-10
+    )

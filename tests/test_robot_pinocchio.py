@@ -7,7 +7,7 @@ import pytest
 
 from axisdyn.robot.files import parse_urdf
 
-from .robot_samples import random_urdf
+from .robot_samples import pinocchio_q, random_urdf
 
 pin = pytest.importorskip("pinocchio")
 
@@ -16,16 +16,6 @@ def _pin_model(urdf: str, gravity: tuple[float, float, float]):  # type: ignore[
     model = pin.buildModelFromXML(urdf)
     model.gravity.linear = np.array(gravity)
     return model, model.createData()
-
-
-def _pin_q(model, q: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
-    out = []
-    for k in range(1, model.njoints):
-        if model.nqs[k] == 2:  # continuous joint: (cos, sin)
-            out += [np.cos(q[k - 1]), np.sin(q[k - 1])]
-        else:
-            out.append(q[k - 1])
-    return np.array(out)
 
 
 @pytest.mark.parametrize("seed", range(12))
@@ -39,7 +29,7 @@ def test_inverse_dynamics_matches_pinocchio(seed: int, gravity: bool) -> None:
     q, qd, qdd = (rng.uniform(-2, 2, (20, 6)) for _ in range(3))
     ours = robot.inverse_dynamics(q, qd, qdd, gravity=gravity)
     for k in range(20):
-        ref = pin.rnea(model, data, _pin_q(model, q[k]), qd[k], qdd[k])
+        ref = pin.rnea(model, data, pinocchio_q(model, q[k]), qd[k], qdd[k])
         assert np.max(np.abs(ours[k] - ref)) <= 1e-9 * max(1.0, np.max(np.abs(ref)))
 
 
@@ -51,7 +41,7 @@ def test_reaction_wrenches_match_pinocchio(seed: int) -> None:
     rng = np.random.default_rng(seed)
     q, qd, qdd = (rng.uniform(-2, 2, 5) for _ in range(3))
     force, moment = robot.reaction_wrenches(q, qd, qdd)
-    pin.rnea(model, data, _pin_q(model, q), qd, qdd)
+    pin.rnea(model, data, pinocchio_q(model, q), qd, qdd)
     for k in range(5):
         f = data.f[k + 1]
         scale = max(1.0, np.abs(f.linear).max(), np.abs(f.angular).max())
@@ -64,6 +54,6 @@ def test_mass_matrix_matches_pinocchio() -> None:
     robot = parse_urdf(urdf)
     model, data = _pin_model(urdf, robot.gravity)
     q = np.random.default_rng(3).uniform(-2, 2, 6)
-    m_pin = pin.crba(model, data, _pin_q(model, q))
+    m_pin = pin.crba(model, data, pinocchio_q(model, q))
     m_pin = np.triu(m_pin) + np.triu(m_pin, 1).T
     assert np.allclose(robot.mass_matrix(q), m_pin, rtol=1e-10, atol=1e-12)

@@ -197,7 +197,7 @@ class Axis:
             v_out = v
             x, v, a = st.ratio * x, st.ratio * v, st.ratio * a
             shaft_torque = inertia * a
-            fields = (effort, effort_in, s, regime, v_out, x, v, a, shaft_torque)
+            fields: tuple[NDArray[np.generic], ...] = (effort, effort_in, s, regime, v_out, x, v, a, shaft_torque)
             arrays.update({f"stage{k}.{name}": val for name, val in zip(STAGE_FIELDS, fields, strict=True)})
             effort = effort_in + shaft_torque
         arrays["motor_torque"] = effort

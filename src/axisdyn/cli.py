@@ -183,6 +183,178 @@ def calibrate(
     )
 
 
+RobotArg = Annotated[Path, typer.Argument(help="Robot file: .toml (axisdyn) or .urdf.", show_default=False)]
+
+
+def _load_robot(path: Path) -> Any:
+    from axisdyn.config.loader import ConfigError
+    from axisdyn.robot.files import load_robot
+
+    try:
+        return load_robot(path)
+    except ConfigError as exc:
+        _fail(exc.problems)
+
+
+def _vector(text: str | None, n: int, option: str, names: list[str]) -> list[float]:
+    if text is None:
+        return [0.0] * n
+    try:
+        values = [float(v) for v in text.replace(" ", "").split(",") if v != ""]
+    except ValueError:
+        _fail([f"{option}: expected comma-separated numbers, got {text!r}"])
+    if len(values) != n:
+        _fail([f"{option}: expected {n} values ({', '.join(names)}), got {len(values)}"])
+    return values
+
+
+@app.command()
+def derive(
+    robot: RobotArg,
+    latex: Annotated[bool, typer.Option("--latex", help="Print LaTeX instead of text.")] = False,
+    expand: Annotated[
+        bool | None, typer.Option("--expand/--no-expand", help="Multiply S out (default: when it is small).")
+    ] = None,
+) -> None:
+    """Derive the acceleration energy S and the generalized inertia forces Q_i = ∂S/∂q̈_i (Gibbs–Appell)."""
+    model = _load_robot(robot)
+    from axisdyn.robot.symbolic import derive as derive_symbolic
+
+    result = derive_symbolic(model, expand=expand)
+    typer.echo(result.latex() if latex else result.text())
+
+
+@app.command()
+def dynamics(
+    robot: RobotArg,
+    q: Annotated[str | None, typer.Option(help="Joint positions, comma-separated (SI: m, rad).")] = None,
+    qd: Annotated[str | None, typer.Option(help="Joint velocities.")] = None,
+    qdd: Annotated[str | None, typer.Option(help="Joint accelerations.")] = None,
+    no_gravity: Annotated[bool, typer.Option("--no-gravity", help="Leave gravity out.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+    handling_link: Annotated[str | None, typer.Option(help="Link that carries an external wrench.")] = None,
+    handling_force: Annotated[str | None, typer.Option(help="External force on it, base frame [N]: fx,fy,fz.")] = None,
+    handling_moment: Annotated[str | None, typer.Option(help="External moment, base frame [N·m].")] = None,
+    states: Annotated[
+        Path | None, typer.Option(help="CSV of states: columns q_<joint>, qd_<joint>, qdd_<joint>.")
+    ] = None,
+    out: Annotated[Path | None, typer.Option(help="With --states: CSV to write the joint forces to.")] = None,
+) -> None:
+    """Joint forces of a robot (eq. 1): inertia (∂S/∂q̈), gravity, handling, total, and the reaction
+    wrench at every joint — for one state, or a trajectory with --states/--out."""
+    import json
+
+    import numpy as np
+
+    model = _load_robot(robot)
+    names = model.joint_names
+    n = model.dof
+    if states is not None:
+        if out is None:
+            _fail(["--out: required with --states"])
+        _dynamics_csv(model, states, out, gravity=not no_gravity)  # type: ignore[arg-type]
+        return
+    qv, qdv, qddv = (np.array(_vector(t, n, o, names)) for t, o in ((q, "--q"), (qd, "--qd"), (qdd, "--qdd")))
+    inertia = model.inertial_forces(qv, qdv, qddv)
+    gravity = model.gravity_forces(qv) if not no_gravity else np.zeros(n)
+    handling = np.zeros(n)
+    if handling_link is not None or handling_force is not None or handling_moment is not None:
+        if handling_link is None:
+            _fail(["--handling-link: required with --handling-force/--handling-moment"])
+        from axisdyn.errors import ParameterError
+
+        f = _vector(handling_force, 3, "--handling-force", ["fx", "fy", "fz"])
+        m = _vector(handling_moment, 3, "--handling-moment", ["mx", "my", "mz"])
+        try:
+            handling = model.handling_forces(qv, handling_link, f, m)
+        except ParameterError as exc:
+            _fail([f"--handling-link: {exc.message}"])
+    total = inertia + gravity + handling
+    force, moment = model.reaction_wrenches(qv, qdv, qddv, gravity=not no_gravity)
+    if as_json:
+        typer.echo(
+            json.dumps(
+                {
+                    "joints": names,
+                    "inertia": inertia.tolist(),
+                    "gravity": gravity.tolist(),
+                    "handling": handling.tolist(),
+                    "total": total.tolist(),
+                    "reaction_force": force.tolist(),
+                    "reaction_moment": moment.tolist(),
+                },
+                indent=2,
+            )
+        )
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{model.name}: joint forces [N or N·m] (eq. 1)")
+    for col in ("joint", "type", "inertia ∂S/∂q̈", "gravity", "handling", "total", "reaction force", "reaction moment"):
+        table.add_column(col, justify="right")
+    for k, name in enumerate(names):
+        table.add_row(
+            name,
+            model.joints[k].type,
+            f"{inertia[k]:.6g}",
+            f"{gravity[k]:.6g}",
+            f"{handling[k]:.6g}",
+            f"{total[k]:.6g}",
+            ", ".join(f"{v:.4g}" for v in force[k]),
+            ", ".join(f"{v:.4g}" for v in moment[k]),
+        )
+    Console(width=160).print(table)
+
+
+def _dynamics_csv(model: Any, states: Path, out: Path, gravity: bool) -> None:
+    import csv
+
+    import numpy as np
+
+    try:
+        with states.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        _fail([f"--states {states}: cannot read ({exc.strerror or exc})"])
+    if not rows:
+        _fail([f"--states {states}: no rows"])
+    cols = {}
+    for prefix in ("q", "qd", "qdd"):
+        for name in model.joint_names:
+            key = f"{prefix}_{name}"
+            if key not in rows[0]:
+                _fail([f"--states {states}: missing column {key!r} (columns: {', '.join(rows[0])})"])
+            try:
+                cols[key] = np.array([float(r[key]) for r in rows])
+            except ValueError:
+                bad = next(i for i, r in enumerate(rows) if not _is_float(r[key]))
+                _fail([f"--states {states}: row {bad + 2}, column {key!r}: not a number: {rows[bad][key]!r}"])
+    names = model.joint_names
+    q, qd, qdd = (np.stack([cols[f"{p}_{nm}"] for nm in names], axis=1) for p in ("q", "qd", "qdd"))
+    inertia = model.inertial_forces(q, qd, qdd)
+    grav = model.gravity_forces(q) if gravity else np.zeros_like(q)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".partial")
+    with tmp.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        header = [f"{p}_{nm}" for p in ("q", "qd", "qdd") for nm in names]
+        header += [f"{p}_{nm}" for p in ("inertia", "gravity", "total") for nm in names]
+        w.writerow(header)
+        data = np.hstack([q, qd, qdd, inertia, grav, inertia + grav])
+        w.writerows(data.tolist())
+    tmp.replace(out)
+    typer.echo(f"{len(rows)} states → {out}")
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def main() -> None:
     """Entry point: no traceback for anything the user can fix (set AXISDYN_DEBUG=1 to see one)."""
     try:

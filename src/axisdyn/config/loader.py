@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 from pydantic import ValidationError
 
 from axisdyn.config.overrides import OverrideError, apply_override
-from axisdyn.config.schema import AxisConfig, SequenceSpec
+from axisdyn.config.schema import AxisConfig, RobotLoadSpec, SequenceSpec
 from axisdyn.errors import ParameterError, TrajectoryError
 
 T = TypeVar("T")
@@ -114,8 +114,14 @@ def build(cfg: AxisConfig, source: str = "<config>") -> Project:
     from axisdyn.components.wormgear import WormGear
     from axisdyn.formulas.inertia import disc_inertia
 
-    ld = cfg.load
-    load = _build("load", AxialLoad, **ld.model_dump())
+    if (cfg.load is None) == (cfg.robot is None):
+        raise ConfigError(["load: give exactly one of [load] (a translating mass) and [robot] (a robot model)"])
+    load: Any
+    if cfg.load is not None:
+        load = _build("load", AxialLoad, **cfg.load.model_dump())
+    else:
+        assert cfg.robot is not None
+        load = _robot_load(cfg.robot, Path(source).parent)
 
     g = cfg.guides
     if g.lever_arm is None and g.friction > 0:
@@ -183,6 +189,45 @@ def build(cfg: AxisConfig, source: str = "<config>") -> Project:
     if not 20 <= out.dpi <= 600:
         raise ConfigError([f"output.dpi: must be in [20, 600], got {out.dpi}"])
     return Project(config=cfg, axis=axis, task=build_task(cfg.task.sequences), source=source)
+
+
+def _robot_load(spec: RobotLoadSpec, base: Path) -> Any:
+    from axisdyn.robot.axis_load import RobotAxisLoad
+    from axisdyn.robot.files import load_robot
+    from axisdyn.trajectory.threen import ThreeNProblem, solve_3n
+
+    path = Path(spec.file) if Path(spec.file).is_absolute() else base / spec.file
+    try:
+        robot = load_robot(path)
+    except ConfigError as exc:
+        raise ConfigError([f"robot.file: {p}" for p in exc.problems]) from None
+    follow = {}
+    for k, f in enumerate(spec.follow):
+        try:
+            follow[f.joint] = solve_3n(
+                ThreeNProblem(
+                    f.times,
+                    f.positions,
+                    f.start_velocity,
+                    f.start_acceleration,
+                    f.end_velocity,
+                    f.end_acceleration,
+                    name=f.joint,
+                )
+            )
+        except TrajectoryError as exc:
+            raise ConfigError([f"robot.follow.{k}{'.' + exc.field if exc.field else ''}: {exc}"]) from None
+    if len(t := spec.transverse_axis) != 3:
+        raise ConfigError([f"robot.transverse_axis: expected 3 values, got {len(t)}"])
+    return _build(
+        "robot",
+        RobotAxisLoad,
+        robot=robot,
+        joint=spec.joint,
+        hold=spec.hold,
+        follow=follow,
+        transverse_axis=(float(t[0]), float(t[1]), float(t[2])),
+    )
 
 
 def build_task(specs: list[SequenceSpec]) -> Any:

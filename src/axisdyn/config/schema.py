@@ -156,12 +156,50 @@ class OutputSpec(Section):
     dpi: WholeNumber = Field(110, description="figure resolution")
 
 
+class FollowSpec(Section):
+    """[[robot.follow]]: a robot joint that moves on its own 3n trajectory during the task."""
+
+    joint: str
+    times: list[Time]
+    positions: list[float | None] = Field(description="SI positions (m or rad), or 'free'")
+    start_velocity: float | None = 0.0
+    start_acceleration: float | None = 0.0
+    end_velocity: float | None = 0.0
+    end_acceleration: float | None = 0.0
+
+    @model_validator(mode="before")
+    @classmethod
+    def _free(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            data = dict(data)
+            for key in ("positions",):
+                if isinstance(data.get(key), list):
+                    data[key] = [None if isinstance(v, str) and v.strip().lower() == "free" else v for v in data[key]]
+            for key in ("start_velocity", "start_acceleration", "end_velocity", "end_acceleration"):
+                if isinstance(data.get(key), str) and data[key].strip().lower() == "free":
+                    data[key] = None
+        return data
+
+
+class RobotLoadSpec(Section):
+    """[robot]: the axis load comes from a robot model (eqs. 8, 24–25) instead of [load]."""
+
+    file: str = Field(description="robot file (.toml or .urdf), relative to this config")
+    joint: str = Field(description="the prismatic joint the ball screw drives")
+    transverse_axis: list[float] = Field(
+        default_factory=lambda: [0.0, 1.0, 0.0], description="guides' transverse direction in the joint frame"
+    )
+    hold: dict[str, float] = Field(default_factory=dict, description="positions of the joints that do not move (SI)")
+    follow: list[FollowSpec] = Field(default_factory=list, description="joints that follow their own trajectory")
+
+
 class AxisConfig(Section):
     """The whole file."""
 
     name: str = Field("axis", description="title used in outputs")
     description: str = Field("", description="free text")
-    load: LoadSpec
+    load: LoadSpec | None = None
+    robot: RobotLoadSpec | None = None
     guides: GuidesSpec = Field(default_factory=lambda: GuidesSpec())
     ballscrew: BallScrewSpec
     worm_gear: WormGearSpec | None = None

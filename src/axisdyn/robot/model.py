@@ -33,6 +33,18 @@ FloatArray = NDArray[np.float64]
 STANDARD_GRAVITY = 9.80665
 
 
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Cross products of (3, N) (or (3, 1)) columns."""
+    return np.stack((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]))
+
+
+def _rodrigues(v: FloatArray, k: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
+    """Rotate the columns of ``v`` (3, N) about the unit axis ``k`` by the angles whose cosines and
+    sines are ``c``, ``s`` (N,): v c + (k × v) s + k (k·v)(1 − c)."""
+    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return v * c + (kx @ v) * s + np.outer(k, (k @ v) * (1.0 - c))
+
+
 @dataclass(frozen=True)
 class Link:
     """Mass [kg], centre of mass [m] and inertia tensor at the centre of mass [kg·m²], in the link frame."""
@@ -218,30 +230,82 @@ class SerialRobot:
         return Kinematics(rot, jrot, o, z, c, om, ep, ac, ao)
 
     def _solve(self, q: FloatArray, qd: FloatArray, qdd: FloatArray, gravity: bool) -> Dynamics:
-        g = np.asarray(self.gravity, dtype=float) if gravity else np.zeros(3)
-        kin = self.kinematics(q, qd, qdd, -g)  # gravity as an upward acceleration of the base
+        """Recursive Gibbs–Appell / Newton–Euler in link-local frames, vectorised over states.
+
+        Vectors are (3, N) arrays; constant rotations act by one BLAS product, the joint rotation by
+        Rodrigues' formula on the vectors themselves, so no (N, 3, 3) matrices are formed.
+        """
         n_s, n = q.shape[0], self.dof
+        g = np.asarray(self.gravity, dtype=float) if gravity else np.zeros(3)
+        # state of the previous link frame L (base first), in its own coordinates
+        w = np.zeros((3, n_s))
+        e = np.zeros((3, n_s))
+        a = np.repeat((-g)[:, None], n_s, axis=1)  # gravity as an upward acceleration of the base
+        saved = []
+        for i, jt in enumerate(self.joints):
+            o_rot, o_t = jt.origin[:3, :3], jt.origin[:3, 3]
+            k = jt.axis
+            qi, qdi, qddi = q[:, i], qd[:, i], qdd[:, i]
+            c, sn = np.cos(qi), np.sin(qi)
+            # joint origin in L coordinates (prismatic: displaced along the axis)
+            t = np.repeat(o_t[:, None], n_s, axis=1)
+            if not jt.revolute:
+                t = t + np.outer(o_rot @ k, qi)
+            # acceleration of the point of L at the joint origin, in L coordinates
+            a_pt = a + _cross(e, t) + _cross(w, _cross(w, t))
+            # into joint coordinates: Rᵀ v = Mᵀ(Oᵀ v)
+            w_j = o_rot.T @ w
+            e_j = o_rot.T @ e
+            a_j = o_rot.T @ a_pt
+            if jt.revolute:
+                w_j, e_j, a_j = (_rodrigues(v, k, c, -sn) for v in (w_j, e_j, a_j))
+                kq = np.outer(k, qdi)
+                e_j = e_j + np.outer(k, qddi) + _cross(w_j, kq)
+                w_j = w_j + kq
+            else:
+                a_j = a_j + np.outer(k, qddi) + 2.0 * _cross(w_j, np.outer(k, qdi))
+            # link frame: post transform (rotation P, translation s in joint coordinates)
+            p_rot, p_t = jt.post[:3, :3], jt.post[:3, 3]
+            if np.any(p_t):
+                s_col = p_t[:, None]
+                a_l = a_j + _cross(e_j, s_col) + _cross(w_j, _cross(w_j, s_col))
+            else:
+                a_l = a_j
+            w, e, a = p_rot.T @ w_j, p_rot.T @ e_j, p_rot.T @ a_l
+            com = jt.link.com_vector[:, None]
+            a_c = a + _cross(e, com) + _cross(w, _cross(w, com))
+            inertia = jt.link.inertia_matrix
+            force = jt.link.mass * a_c
+            iw = inertia @ w
+            moment = inertia @ e + _cross(w, iw) + _cross(np.broadcast_to(com, force.shape), force)
+            saved.append((t, c, sn, force, moment))
         torque = np.empty((n_s, n))
         f_rx, n_rx = np.empty((n_s, n, 3)), np.empty((n_s, n, 3))
-        f_next = np.zeros((n_s, 3))
-        n_next = np.zeros((n_s, 3))
-        o_next = np.zeros((n_s, 3))
+        f_child = n_child = None
         for i in range(n - 1, -1, -1):
-            lk = self.joints[i].link
-            r = kin.rotation[:, i]
-            inertia = r @ lk.inertia_matrix @ np.swapaxes(r, 1, 2)
-            w, e = kin.omega[:, i], kin.epsilon[:, i]
-            force = lk.mass * kin.accel_com[:, i]
-            moment = np.einsum("nij,nj->ni", inertia, e) + np.cross(w, np.einsum("nij,nj->ni", inertia, w))
-            oi = kin.joint_origin[:, i]
-            f_i = force + f_next
-            n_i = moment + np.cross(kin.com[:, i] - oi, force) + n_next + np.cross(o_next - oi, f_next)
-            zi = kin.joint_axis[:, i]
-            torque[:, i] = np.einsum("ni,ni->n", zi, n_i if self.joints[i].revolute else f_i)
-            rj = kin.joint_rotation[:, i]
-            f_rx[:, i] = np.einsum("nji,nj->ni", rj, f_i)
-            n_rx[:, i] = np.einsum("nji,nj->ni", rj, n_i)
-            f_next, n_next, o_next = f_i, n_i, oi
+            jt = self.joints[i]
+            t, c, sn, force, moment = saved[i]
+            f_l, n_l = force, moment  # about the link frame origin, link coordinates
+            if f_child is not None and n_child is not None:
+                f_l = f_l + f_child
+                n_l = n_l + n_child
+            # into joint coordinates, about the joint origin
+            p_rot, p_t = jt.post[:3, :3], jt.post[:3, 3]
+            f_j = p_rot @ f_l
+            n_j = p_rot @ n_l
+            if np.any(p_t):
+                n_j = n_j + _cross(np.broadcast_to(p_t[:, None], f_j.shape), f_j)
+            torque[:, i] = jt.axis @ (n_j if jt.revolute else f_j)
+            f_rx[:, i] = f_j.T
+            n_rx[:, i] = n_j.T
+            # the same wrench in the parent link's coordinates, about its origin
+            o_rot = jt.origin[:3, :3]
+            if jt.revolute:
+                f_p, n_p = _rodrigues(f_j, jt.axis, c, sn), _rodrigues(n_j, jt.axis, c, sn)
+            else:
+                f_p, n_p = f_j, n_j
+            f_child = o_rot @ f_p
+            n_child = o_rot @ n_p + _cross(t, f_child)
         return Dynamics(torque, f_rx, n_rx)
 
     # -- public dynamics ----------------------------------------------------------------------------

@@ -127,6 +127,10 @@ EXPAND_LIMIT = 2000
 def derive(robot: SerialRobot, *, expand: bool | None = None) -> GibbsAppell:
     """Derive S and Q_i for ``robot``.
 
+    S is quadratic in q̈, so ``Q_i = ∂S/∂q̈_i`` is formed exactly from the partial velocities
+    (∂a_C/∂q̈_i, ∂ε/∂q̈_i) rather than by differentiating the whole nested S, which SymPy does
+    slowly for long chains; the tests check both agree.
+
     ``expand=True`` multiplies S out (and removes sin² + cos² pairs) so that its coefficients read
     as in eq. (4); ``False`` keeps the nested form the recursion builds, which is as exact, compiles
     just as well and is much faster for long chains. ``None`` expands when S is small
@@ -145,6 +149,9 @@ def derive(robot: SerialRobot, *, expand: bool | None = None) -> GibbsAppell:
     g = _mat(np.asarray(robot.gravity, dtype=float))
     energies = []
     potential = sp.Integer(0)
+    # partial velocities: ∂a_C/∂q̈_j and ∂ε/∂q̈_j of every link; ∂S/∂q̈_j = Σ_k M a_C·∂a_C/∂q̈_j + (Iε + ω×Iω)·∂ε/∂q̈_j
+    axes: list[tuple[bool, sp.Matrix, sp.Matrix]] = []  # (revolute, z_j, o_j) of the joints so far
+    inertial_terms: list[list[sp.Expr]] = [[] for _ in names]
     for i, jt in enumerate(robot.joints):
         r_origin = r_prev * _mat(jt.origin[:3, :3])
         p_origin = p_prev + r_prev * _mat(jt.origin[:3, 3])
@@ -164,6 +171,7 @@ def derive(robot: SerialRobot, *, expand: bool | None = None) -> GibbsAppell:
             w = w + zi * qd[i]
         else:
             a_joint = a_prev_pt + zi * qdd[i] + 2 * w.cross(zi * qd[i])
+        axes.append((jt.revolute, zi, p_joint))
         r_link = r_joint * _mat(jt.post[:3, :3])
         p_link = p_joint + r_joint * _mat(jt.post[:3, 3])
         com = p_link + r_link * _mat(jt.link.com_vector)
@@ -171,20 +179,27 @@ def derive(robot: SerialRobot, *, expand: bool | None = None) -> GibbsAppell:
         a_c = a_joint + e.cross(dc) + w.cross(w.cross(dc))
         inertia = r_link * _mat(jt.link.inertia_matrix) * r_link.T
         m = _num(jt.link.mass)
-        s_i = m * (a_c.T * a_c)[0] / 2 + (e.T * inertia * e)[0] / 2 + (e.T * w.cross(inertia * w))[0]
+        iw = inertia * w
+        s_i = m * (a_c.T * a_c)[0] / 2 + (e.T * inertia * e)[0] / 2 + (e.T * w.cross(iw))[0]
         energies.append(s_i)
+        momentum_rate = m * a_c
+        spin_rate = inertia * e + w.cross(iw)
+        for j, (rev, zj, oj) in enumerate(axes):
+            if rev:
+                inertial_terms[j].append((momentum_rate.T * zj.cross(com - oj))[0] + (spin_rate.T * zj)[0])
+            else:
+                inertial_terms[j].append((momentum_rate.T * zj)[0])
         potential -= m * (g.T * com)[0]
         r_prev, p_prev, ref, a_ref = r_link, p_link, p_joint, a_joint
     energy = sp.Add(*energies)
+    inertial = tuple(sp.Add(*terms) for terms in inertial_terms)
+    gravity = tuple(sp.diff(potential, x) for x in q)
     if expand is None:
         expand = sp.count_ops(energy) <= EXPAND_LIMIT
     if expand:
         angles = [q[i] for i, jt in enumerate(robot.joints) if jt.revolute]
         energy = _reduce_trig(sp.expand(energy), angles)
         energies = [_reduce_trig(sp.expand(x), angles) for x in energies]
-    inertial = tuple(sp.diff(energy, x) for x in qdd)
-    gravity = tuple(sp.diff(potential, x) for x in q)
-    if expand:
-        inertial = tuple(sp.expand(x) for x in inertial)
+        inertial = tuple(_reduce_trig(sp.expand(x), angles) for x in inertial)
         gravity = tuple(sp.expand(x) for x in gravity)
     return GibbsAppell(robot, q, qd, qdd, tuple(energies), energy, inertial, gravity, bool(expand))
