@@ -16,8 +16,11 @@ def random_inertia(rng: np.random.Generator) -> np.ndarray:
     return q @ np.diag([a, b, c]) @ q.T
 
 
-def random_urdf(seed: int, n_moving: int = 6, fixed: bool = True) -> tuple[str, list[str]]:
+def random_urdf(
+    seed: int, n_moving: int = 6, fixed: bool = True, aligned_axes: bool = False, continuous: bool = True
+) -> tuple[str, list[str]]:
     """A chain of ``n_moving`` revolute/continuous/prismatic joints with fixed joints interspersed.
+    ``aligned_axes`` draws joint axes from ±x, ±y, ±z (for tools that support only those).
     Returns the URDF and the moving joints' types."""
     rng = np.random.default_rng(seed)
     parts = ['<robot name="random">', '<link name="base"/>']
@@ -25,7 +28,8 @@ def random_urdf(seed: int, n_moving: int = 6, fixed: bool = True) -> tuple[str, 
     parent = "base"
     k = 0
     while len(types) < n_moving:
-        jtype = rng.choice(["revolute", "continuous", "prismatic"]) if not (fixed and rng.random() < 0.25) else "fixed"
+        kinds = ["revolute", "continuous", "prismatic"] if continuous else ["revolute", "prismatic"]
+        jtype = rng.choice(kinds) if not (fixed and rng.random() < 0.25) else "fixed"
         child = f"l{k}"
         inertia = random_inertia(rng)
         mass = rng.uniform(0.2, 3.0)
@@ -35,8 +39,12 @@ def random_urdf(seed: int, n_moving: int = 6, fixed: bool = True) -> tuple[str, 
             f'<inertia ixx="{inertia[0, 0]:.17g}" ixy="{inertia[0, 1]:.17g}" ixz="{inertia[0, 2]:.17g}" '
             f'iyy="{inertia[1, 1]:.17g}" iyz="{inertia[1, 2]:.17g}" izz="{inertia[2, 2]:.17g}"/></inertial></link>'
         )
-        axis = rng.normal(size=3)
-        axis /= np.linalg.norm(axis)
+        if aligned_axes:
+            axis = np.zeros(3)
+            axis[rng.integers(3)] = rng.choice([-1.0, 1.0])
+        else:
+            axis = rng.normal(size=3)
+            axis /= np.linalg.norm(axis)
         limit = '<limit lower="-3" upper="3" effort="100" velocity="10"/>' if jtype in ("revolute", "prismatic") else ""
         parts.append(
             f'<joint name="j{k}" type="{jtype}"><parent link="{parent}"/><child link="{child}"/>'

@@ -243,8 +243,10 @@ def test_q_is_the_derivative_of_s(robot_source: str) -> None:
         for x, qi in zip(ga.qdd, ga.inertial, strict=True):
             assert sp.expand(sp.diff(ga.energy, x) - qi) == 0
         return
-    args = [*ga.q, *ga.qd, *ga.qdd]
-    by_diff = sp.lambdify(args, [sp.diff(ga.energy, x) for x in ga.qdd], modules="numpy")
+    assert ga.tape  # a general 3R arm is derived as assignments; differentiate its plain nested S instead
+    nested = derive(robot, expand=True, _dry=True)
+    args = [*nested.q, *nested.qd, *nested.qdd]
+    by_diff = sp.lambdify(args, [sp.diff(nested.energy, x) for x in nested.qdd], modules="numpy")
     rng = np.random.default_rng(4)
     state = rng.uniform(-1, 1, 9)
     assert np.array(by_diff(*state), dtype=float) == pytest.approx(

@@ -32,6 +32,8 @@ _LAZY = {
     "Task": "axisdyn.trajectory.task",
     "Sequence": "axisdyn.trajectory.task",
     "load_config": "axisdyn.config.loader",
+    "load_robot": "axisdyn.robot",
+    "SerialRobot": "axisdyn.robot.model",
 }
 
 __all__ = [  # noqa: RUF022 - grouped by layer
@@ -50,6 +52,8 @@ __all__ = [  # noqa: RUF022 - grouped by layer
     "Trajectory",
     "WormGear",
     "load_config",
+    "load_robot",
+    "SerialRobot",
     "solve_3n",
 ]
 
@@ -64,6 +68,8 @@ if TYPE_CHECKING:
     from axisdyn.config.loader import load_config
     from axisdyn.errors import ParameterError
     from axisdyn.result import AxisResult
+    from axisdyn.robot import load_robot
+    from axisdyn.robot.model import SerialRobot
     from axisdyn.trajectory.task import Sequence, Task
     from axisdyn.trajectory.threen import ThreeNProblem, Trajectory, solve_3n
 

@@ -19,7 +19,9 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
-ConfigArg = Annotated[Path, typer.Argument(help="TOML config of the axis and its task.", show_default=False)]
+ConfigArg = Annotated[
+    Path, typer.Argument(help="TOML config of the axis and its task.", show_default=False, metavar="CONFIG")
+]
 SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", help="Override a config value by its dotted path, e.g. guides.friction=0 (repeatable)."),
@@ -183,7 +185,9 @@ def calibrate(
     )
 
 
-RobotArg = Annotated[Path, typer.Argument(help="Robot file: .toml (axisdyn) or .urdf.", show_default=False)]
+RobotArg = Annotated[
+    Path, typer.Argument(help="Robot file: .toml (axisdyn) or .urdf.", show_default=False, metavar="ROBOT")
+]
 
 
 def _load_robot(path: Path) -> Any:

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
 
 from axisdyn.robot.model import SerialRobot
 
@@ -77,21 +78,43 @@ class GibbsAppell:
     inertial: tuple[sp.Expr, ...]
     gravity: tuple[sp.Expr, ...]
     expanded: bool = True
+    tape: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
+    """For long chains: assignments ``_t_k = …`` in order; the expressions above are in terms of them."""
 
     def compile(self) -> Callable[..., np.ndarray]:
-        """A numpy function ``f(q, qd, qdd, gravity=True)`` for states of shape (n,) or (N, n)."""
-        args = [*self.q, *self.qd, *self.qdd]
-        inert = sp.lambdify(args, list(self.inertial), modules="numpy", cse=True)
-        grav = sp.lambdify(list(self.q), list(self.gravity), modules="numpy", cse=True)
+        """A numpy function ``f(q, qd, qdd, gravity=True)`` for states of shape (n,) or (N, n).
+
+        Common subexpressions are eliminated once (``sympy.cse``) and the assignments printed with
+        SymPy's NumPy printer; ``lambdify`` is not used because it walks the shared subexpressions
+        of a long chain as a tree, which takes exponential time.
+        """
         n = len(self.q)
+        args = [*self.q, *self.qd, *self.qdd]
+        exprs = list(self.inertial) + list(self.gravity)
+        if self.tape:  # already a sequence of small assignments
+            replacements, reduced = list(self.tape), exprs
+        else:
+            replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_x"), optimizations=None)
+        printer = NumPyPrinter({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": False})
+        names = [f"_a{k}" for k in range(len(args))]
+        rename = dict(zip(args, (sp.Symbol(nm) for nm in names), strict=True))
+        lines = [f"def _f({', '.join(names)}):"]
+        for sym, expr in replacements:
+            lines.append(f"    {sym} = {printer.doprint(expr.xreplace(rename))}")
+        outs = ", ".join(printer.doprint(e.xreplace(rename)) for e in reduced)
+        lines.append(f"    return [{outs}]")
+        namespace: dict[str, Any] = {"numpy": np, "sin": np.sin, "cos": np.cos}
+        exec(compile("\n".join(lines), f"<axisdyn gibbs-appell {self.robot.name}>", "exec"), namespace)
+        fn = namespace["_f"]
 
         def evaluate(q: Any, qd: Any, qdd: Any, gravity: bool = True) -> np.ndarray:
             qa, qda, qdda = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
             cols = [qa[:, i] for i in range(n)] + [qda[:, i] for i in range(n)] + [qdda[:, i] for i in range(n)]
             shape = (qa.shape[0],)
-            out = np.stack([np.broadcast_to(v, shape) for v in inert(*cols)], axis=1)
+            values = [np.broadcast_to(np.asarray(v, dtype=float), shape) for v in fn(*cols)]
+            out = np.stack(values[:n], axis=1)
             if gravity:
-                out = out + np.stack([np.broadcast_to(v, shape) for v in grav(*cols[:n])], axis=1)
+                out = out + np.stack(values[n:], axis=1)
             return out[0] if np.ndim(q) == 1 else out
 
         return evaluate
@@ -111,7 +134,8 @@ class GibbsAppell:
         return "\n".join(lines)
 
     def latex(self) -> str:
-        lines = [f"S = {sp.latex(self.energy)}"]
+        lines = [f"{sp.latex(sym)} = {sp.latex(expr)}" for sym, expr in self.tape]
+        lines.append(f"S = {sp.latex(self.energy)}")
         for name, qi in zip(self.robot.joint_names, self.inertial, strict=True):
             lines.append(f"Q_{{{name}}} = {sp.latex(qi)}")
         for name, gi in zip(self.robot.joint_names, self.gravity, strict=True):
@@ -124,7 +148,7 @@ class GibbsAppell:
 EXPAND_LIMIT = 2000
 
 
-def derive(robot: SerialRobot, *, expand: bool | None = None) -> GibbsAppell:
+def derive(robot: SerialRobot, *, expand: bool | None = None, _dry: bool = False) -> GibbsAppell:
     """Derive S and Q_i for ``robot``.
 
     S is quadratic in q̈, so ``Q_i = ∂S/∂q̈_i`` is formed exactly from the partial velocities
@@ -147,59 +171,106 @@ def derive(robot: SerialRobot, *, expand: bool | None = None) -> GibbsAppell:
     a_ref = sp.zeros(3, 1)
     ref = sp.zeros(3, 1)
     g = _mat(np.asarray(robot.gravity, dtype=float))
+    if expand is None:
+        expand = _estimated_ops(robot) <= EXPAND_LIMIT
+    tape: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def rec(m: sp.Matrix) -> sp.Matrix:
+        """Record the non-trivial entries of ``m`` as tape symbols (long chains only)."""
+        if expand:
+            return m
+        out = []
+        for entry in m:
+            if entry.is_Atom or (-entry).is_Atom:
+                out.append(entry)
+            else:
+                sym = sp.Symbol(f"_t{len(tape)}", real=True)
+                tape.append((sym, entry))
+                out.append(sym)
+        return sp.Matrix(m.shape[0], m.shape[1], out)
+
     energies = []
+    coms: list[tuple[sp.Expr, sp.Matrix]] = []
     potential = sp.Integer(0)
     # partial velocities: ∂a_C/∂q̈_j and ∂ε/∂q̈_j of every link; ∂S/∂q̈_j = Σ_k M a_C·∂a_C/∂q̈_j + (Iε + ω×Iω)·∂ε/∂q̈_j
     axes: list[tuple[bool, sp.Matrix, sp.Matrix]] = []  # (revolute, z_j, o_j) of the joints so far
     inertial_terms: list[list[sp.Expr]] = [[] for _ in names]
     for i, jt in enumerate(robot.joints):
-        r_origin = r_prev * _mat(jt.origin[:3, :3])
-        p_origin = p_prev + r_prev * _mat(jt.origin[:3, 3])
+        r_origin = rec(r_prev * _mat(jt.origin[:3, :3]))
+        p_origin = rec(p_prev + r_prev * _mat(jt.origin[:3, 3]))
         axis = _mat(jt.axis)
-        zi = r_origin * axis
+        zi = rec(r_origin * axis)
         if jt.revolute:
-            r_joint = r_origin * _axis_angle(axis, q[i])
+            r_joint = rec(r_origin * _axis_angle(axis, q[i]))
             p_joint = p_origin
         else:
             r_joint = r_origin
-            p_joint = p_origin + zi * q[i]
+            p_joint = rec(p_origin + zi * q[i])
         d = p_joint - ref
         a_prev_pt = a_ref + e.cross(d) + w.cross(w.cross(d))
         if jt.revolute:
-            a_joint = a_prev_pt
-            e = e + zi * qdd[i] + w.cross(zi * qd[i])
-            w = w + zi * qd[i]
+            a_joint = rec(a_prev_pt)
+            e = rec(e + zi * qdd[i] + w.cross(zi * qd[i]))
+            w = rec(w + zi * qd[i])
         else:
-            a_joint = a_prev_pt + zi * qdd[i] + 2 * w.cross(zi * qd[i])
+            a_joint = rec(a_prev_pt + zi * qdd[i] + 2 * w.cross(zi * qd[i]))
         axes.append((jt.revolute, zi, p_joint))
-        r_link = r_joint * _mat(jt.post[:3, :3])
-        p_link = p_joint + r_joint * _mat(jt.post[:3, 3])
-        com = p_link + r_link * _mat(jt.link.com_vector)
+        r_link = rec(r_joint * _mat(jt.post[:3, :3]))
+        p_link = rec(p_joint + r_joint * _mat(jt.post[:3, 3]))
+        com = rec(p_link + r_link * _mat(jt.link.com_vector))
         dc = com - p_joint
-        a_c = a_joint + e.cross(dc) + w.cross(w.cross(dc))
-        inertia = r_link * _mat(jt.link.inertia_matrix) * r_link.T
+        a_c = rec(a_joint + e.cross(dc) + w.cross(w.cross(dc)))
+        inertia = rec(r_link * _mat(jt.link.inertia_matrix) * r_link.T)
         m = _num(jt.link.mass)
-        iw = inertia * w
+        iw = rec(inertia * w)
         s_i = m * (a_c.T * a_c)[0] / 2 + (e.T * inertia * e)[0] / 2 + (e.T * w.cross(iw))[0]
         energies.append(s_i)
         momentum_rate = m * a_c
-        spin_rate = inertia * e + w.cross(iw)
+        spin_rate = rec(inertia * e + w.cross(iw))
         for j, (rev, zj, oj) in enumerate(axes):
             if rev:
                 inertial_terms[j].append((momentum_rate.T * zj.cross(com - oj))[0] + (spin_rate.T * zj)[0])
             else:
                 inertial_terms[j].append((momentum_rate.T * zj)[0])
         potential -= m * (g.T * com)[0]
+        coms.append((m, com))
         r_prev, p_prev, ref, a_ref = r_link, p_link, p_joint, a_joint
+    axes_all = axes
     energy = sp.Add(*energies)
     inertial = tuple(sp.Add(*terms) for terms in inertial_terms)
-    gravity = tuple(sp.diff(potential, x) for x in q)
-    if expand is None:
-        expand = sp.count_ops(energy) <= EXPAND_LIMIT
+    if _dry:
+        return GibbsAppell(robot, q, qd, qdd, tuple(energies), energy, inertial, (), False)
+    # with a tape, q hides inside its symbols: Q_g = −Σ M g·∂c/∂q_j from the same partial velocities
+    gravity = tuple(sp.diff(potential, x) for x in q) if expand else tuple(_gravity_terms(robot, axes_all, coms, g))
     if expand:
         angles = [q[i] for i, jt in enumerate(robot.joints) if jt.revolute]
         energy = _reduce_trig(sp.expand(energy), angles)
         energies = [_reduce_trig(sp.expand(x), angles) for x in energies]
         inertial = tuple(_reduce_trig(sp.expand(x), angles) for x in inertial)
         gravity = tuple(sp.expand(x) for x in gravity)
-    return GibbsAppell(robot, q, qd, qdd, tuple(energies), energy, inertial, gravity, bool(expand))
+    return GibbsAppell(robot, q, qd, qdd, tuple(energies), energy, inertial, gravity, bool(expand), tuple(tape))
+
+
+def _gravity_terms(
+    robot: SerialRobot,
+    axes: list[tuple[bool, sp.Matrix, sp.Matrix]],
+    coms: list[tuple[sp.Expr, sp.Matrix]],
+    g: sp.Matrix,
+) -> list[sp.Expr]:
+    """Q_g,j = −Σ_{k ≥ j} M_k g·∂c_k/∂q_j with ∂c/∂q_j = z_j × (c − o_j) (revolute) or z_j (prismatic)."""
+    out = []
+    for j, (rev, zj, oj) in enumerate(axes):
+        total = sp.Integer(0)
+        for m, c in coms[j:]:
+            partial = zj.cross(c - oj) if rev else zj
+            total -= m * (g.T * partial)[0]
+        out.append(total)
+    return out
+
+
+def _estimated_ops(robot: SerialRobot) -> int:
+    """Operations in the unexpanded S. Counting walks the expression as a tree, which is only cheap for
+    short chains; beyond three joints S is never small enough to expand."""
+    if robot.dof > 3:
+        return EXPAND_LIMIT + 1
+    return int(sp.count_ops(derive(robot, expand=True, _dry=True).energy))
