@@ -77,12 +77,7 @@ def main() -> None:
         native = timed(lambda: pin.rnea(model, data, qp[0], qd[0], qdd[0]), repeat=1000)
         print(f"  (one rnea call itself: {native * 1e9:.0f} ns — the per-state cost is the Python call overhead)")
 
-    try:
-        import roboticstoolbox as rtb  # noqa: F401
-    except Exception:
-        print(
-            "Robotics Toolbox for Python: not installed here (pip install roboticstoolbox-python); comparison skipped"
-        )
+    _compare_rtb(urdf, robot, q, qd, qdd, ours)
 
     if args.skip_symbolic:
         return
@@ -107,6 +102,38 @@ def main() -> None:
         )
     t_eval = timed(lambda: f_ga(q, qd, qdd))
     print(f"compiled symbolic, batch            : {t_eval * 1e9 / n:9.1f} ns/state")
+
+
+def _compare_rtb(urdf: str, robot, q, qd, qdd, ours: float) -> None:  # type: ignore[no-untyped-def]
+    """Robotics Toolbox for Python's trajectory rne on the same URDF, when it is installed."""
+    import tempfile
+    import warnings
+
+    try:
+        import roboticstoolbox as rtb
+    except Exception:
+        print("Robotics Toolbox for Python: not installed (pip install roboticstoolbox-python); comparison skipped")
+        return
+    n = q.shape[0]
+    with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as fh:
+        fh.write(urdf)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        rb = rtb.Robot.URDF(fh.name)
+    m = min(n, 500)
+    g = np.array(robot.gravity)
+    t_rtb = timed(lambda: rb.rne(q[:m], qd[:m], qdd[:m], gravity=g), repeat=1) / m * n
+    diff = np.max(
+        np.abs(rb.rne(q[:20], qd[:20], qdd[:20], gravity=g) - robot.inverse_dynamics(q[:20], qd[:20], qdd[:20]))
+    )
+    print(
+        f"RTB rne, one trajectory call        : {t_rtb * 1e9 / n:9.1f} ns/state   "
+        f"axisdyn is {t_rtb / ours:5.0f}× faster (goal ≥ 2×)"
+    )
+    print(
+        f"  but max |Δτ| = {diff:.3g} N·m: RTB's URDF import does not model this chain as Pinocchio and axisdyn do "
+        "(they agree to 1e-13), so this is a timing only"
+    )
 
 
 def _kane_worker(urdf: str, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, out) -> None:  # type: ignore[no-untyped-def]
