@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Literal
 
+from axisdyn.components.stage import InputShaftInertia
 from axisdyn.errors import ParameterError, require_angle, require_nonnegative, require_positive
 from axisdyn.formulas.ballscrew import ball_screw_torque_factor, screw_ratio
 from axisdyn.formulas.helix import lead_angle as _lead_angle
@@ -13,7 +14,7 @@ from axisdyn.formulas.inertia import disc_inertia
 
 
 @dataclass(frozen=True)
-class BallScrew:
+class BallScrew(InputShaftInertia):
     """Ball screw, eqs. (9)–(18) of Schonstein & Negrean (2017).
 
     Parameters
@@ -81,14 +82,6 @@ class BallScrew:
     def ratio(self) -> float:
         """Angle of the rotating member per metre of travel, 2π/p_p, [rad/m] (eq. 10)."""
         return screw_ratio(self.lead)
-
-    @property
-    def inertia_in(self) -> float:
-        return self.inertia
-
-    @property
-    def inertia_out(self) -> float:
-        return 0.0
 
     def effort_factor(self, power_flow: int) -> float:
         """Torque on the rotating member per newton of axial force, [m] (eqs. 15, 18)."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from axisdyn.components.stage import InputShaftInertia
 from axisdyn.errors import ParameterError, require_nonnegative, require_positive
 
 
@@ -13,7 +14,7 @@ def _require_efficiency(name: str, value: float) -> None:
 
 
 @dataclass(frozen=True)
-class Gearbox:
+class Gearbox(InputShaftInertia):
     """A gear stage described by its ratio and efficiencies, as catalogues give them.
 
     Parameters
@@ -43,14 +44,6 @@ class Gearbox:
         _require_efficiency("backdrive_efficiency", self.backdrive_efficiency)
         require_nonnegative("inertia", self.inertia, "kg*m^2")
 
-    @property
-    def inertia_in(self) -> float:
-        return self.inertia
-
-    @property
-    def inertia_out(self) -> float:
-        return 0.0
-
     def effort_factor(self, power_flow: int) -> float:
         assert self.backdrive_efficiency is not None
         return 1.0 / (self.ratio * self.efficiency) if power_flow > 0 else self.backdrive_efficiency / self.ratio
@@ -67,7 +60,7 @@ class Gearbox:
 
 
 @dataclass(frozen=True)
-class Coupling:
+class Coupling(InputShaftInertia):
     """A direct (rigid, lossless) coupling between motor and screw; only its inertia matters.
 
     Parameters
@@ -85,14 +78,6 @@ class Coupling:
     @property
     def ratio(self) -> float:
         return 1.0
-
-    @property
-    def inertia_in(self) -> float:
-        return self.inertia
-
-    @property
-    def inertia_out(self) -> float:
-        return 0.0
 
     def effort_factor(self, power_flow: int) -> float:
         return 1.0

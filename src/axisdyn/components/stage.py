@@ -49,6 +49,20 @@ class Stage(Protocol):
         ...
 
 
+class InputShaftInertia:
+    """For stages whose only rotating inertia (attribute ``inertia``) turns with their input shaft."""
+
+    inertia: float
+
+    @property
+    def inertia_in(self) -> float:
+        return self.inertia
+
+    @property
+    def inertia_out(self) -> float:
+        return 0.0
+
+
 def efficiencies(stage: Stage) -> tuple[float, float]:
     """Forward and back-drive efficiency of a stage from its effort factors.
 
