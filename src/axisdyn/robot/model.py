@@ -31,11 +31,26 @@ from axisdyn.robot.spatial import axis_angle
 
 FloatArray = NDArray[np.float64]
 STANDARD_GRAVITY = 9.80665
+_BLOCK = 8192  # states per block, so that the (3, N) work arrays stay in cache (tuned with bench/robot.py)
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
     """Cross products of (3, N) (or (3, 1)) columns."""
     return np.stack((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]))
+
+
+def _skew(c: FloatArray) -> FloatArray:
+    """[c]×, so that c × v = [c]× @ v for (3, N) columns v."""
+    return np.array([[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]])
+
+
+def _w_w(w: FloatArray, c: FloatArray) -> FloatArray:
+    """w × (w × c) = w (w·c) − c |w|² for columns w (3, N) and a constant c (3,)."""
+    return w * (c @ w) - np.outer(c, np.einsum("in,in->n", w, w))
+
+
+def _is_identity(r: FloatArray) -> bool:
+    return bool(np.array_equal(r, np.eye(3)))
 
 
 def _rodrigues(v: FloatArray, k: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
@@ -230,6 +245,17 @@ class SerialRobot:
         return Kinematics(rot, jrot, o, z, c, om, ep, ac, ao)
 
     def _solve(self, q: FloatArray, qd: FloatArray, qdd: FloatArray, gravity: bool) -> Dynamics:
+        """:meth:`_solve_block` on blocks of states small enough to stay in the processor's cache."""
+        n_s = q.shape[0]
+        if n_s <= _BLOCK:
+            return self._solve_block(q, qd, qdd, gravity)
+        parts = [
+            self._solve_block(q[i : i + _BLOCK], qd[i : i + _BLOCK], qdd[i : i + _BLOCK], gravity)
+            for i in range(0, n_s, _BLOCK)
+        ]
+        return Dynamics(*(np.concatenate([getattr(p, f) for p in parts]) for f in ("torque", "force", "moment")))
+
+    def _solve_block(self, q: FloatArray, qd: FloatArray, qdd: FloatArray, gravity: bool) -> Dynamics:
         """Recursive Gibbs–Appell / Newton–Euler in link-local frames, vectorised over states.
 
         Vectors are (3, N) arrays; constant rotations act by one BLAS product, the joint rotation by
@@ -252,11 +278,15 @@ class SerialRobot:
             if not jt.revolute:
                 t = t + np.outer(o_rot @ k, qi)
             # acceleration of the point of L at the joint origin, in L coordinates
-            a_pt = a + _cross(e, t) + _cross(w, _cross(w, t))
+            if jt.revolute:  # t is constant: the cross products are matrix products
+                a_pt = a - _skew(o_t) @ e + _w_w(w, o_t)
+            else:
+                a_pt = a + _cross(e, t) + _cross(w, _cross(w, t))
             # into joint coordinates: Rᵀ v = Mᵀ(Oᵀ v)
-            w_j = o_rot.T @ w
-            e_j = o_rot.T @ e
-            a_j = o_rot.T @ a_pt
+            if _is_identity(o_rot):
+                w_j, e_j, a_j = w, e, a_pt
+            else:
+                w_j, e_j, a_j = o_rot.T @ w, o_rot.T @ e, o_rot.T @ a_pt
             if jt.revolute:
                 w_j, e_j, a_j = (_rodrigues(v, k, c, -sn) for v in (w_j, e_j, a_j))
                 kq = np.outer(k, qdi)
@@ -271,13 +301,16 @@ class SerialRobot:
                 a_l = a_j + _cross(e_j, s_col) + _cross(w_j, _cross(w_j, s_col))
             else:
                 a_l = a_j
-            w, e, a = p_rot.T @ w_j, p_rot.T @ e_j, p_rot.T @ a_l
-            com = jt.link.com_vector[:, None]
-            a_c = a + _cross(e, com) + _cross(w, _cross(w, com))
+            if _is_identity(p_rot):
+                w, e, a = w_j, e_j, a_l
+            else:
+                w, e, a = p_rot.T @ w_j, p_rot.T @ e_j, p_rot.T @ a_l
+            com = jt.link.com_vector
+            a_c = a - _skew(com) @ e + _w_w(w, com)
             inertia = jt.link.inertia_matrix
             force = jt.link.mass * a_c
             iw = inertia @ w
-            moment = inertia @ e + _cross(w, iw) + _cross(np.broadcast_to(com, force.shape), force)
+            moment = inertia @ e + _cross(w, iw) + _skew(com) @ force
             saved.append((t, c, sn, force, moment))
         torque = np.empty((n_s, n))
         f_rx, n_rx = np.empty((n_s, n, 3)), np.empty((n_s, n, 3))
@@ -291,10 +324,9 @@ class SerialRobot:
                 n_l = n_l + n_child
             # into joint coordinates, about the joint origin
             p_rot, p_t = jt.post[:3, :3], jt.post[:3, 3]
-            f_j = p_rot @ f_l
-            n_j = p_rot @ n_l
+            f_j, n_j = (f_l, n_l) if _is_identity(p_rot) else (p_rot @ f_l, p_rot @ n_l)
             if np.any(p_t):
-                n_j = n_j + _cross(np.broadcast_to(p_t[:, None], f_j.shape), f_j)
+                n_j = n_j + _skew(p_t) @ f_j
             torque[:, i] = jt.axis @ (n_j if jt.revolute else f_j)
             f_rx[:, i] = f_j.T
             n_rx[:, i] = n_j.T
@@ -304,8 +336,8 @@ class SerialRobot:
                 f_p, n_p = _rodrigues(f_j, jt.axis, c, sn), _rodrigues(n_j, jt.axis, c, sn)
             else:
                 f_p, n_p = f_j, n_j
-            f_child = o_rot @ f_p
-            n_child = o_rot @ n_p + _cross(t, f_child)
+            f_child, n_child = (f_p, n_p) if _is_identity(o_rot) else (o_rot @ f_p, o_rot @ n_p)
+            n_child = n_child + (_skew(jt.origin[:3, 3]) @ f_child if jt.revolute else _cross(t, f_child))
         return Dynamics(torque, f_rx, n_rx)
 
     # -- public dynamics ----------------------------------------------------------------------------

@@ -120,12 +120,10 @@ class GibbsAppell:
         return evaluate
 
     def text(self) -> str:
-        form = "" if self.expanded else " (nested form; expanding it would take minutes)"
-        lines = [
-            f"Acceleration energy of {self.robot.name} (Gibbs–Appell, eq. 3){form}:",
-            f"S = {sp.sstr(self.energy)}",
-            "",
-        ]
+        form = "" if self.expanded else " as assignments (multiplying it out would take minutes)"
+        lines = [f"Acceleration energy of {self.robot.name} (Gibbs–Appell, eq. 3){form}:"]
+        lines += [f"{sym} = {sp.sstr(expr)}" for sym, expr in self.tape]
+        lines += [f"S = {sp.sstr(self.energy)}", ""]
         for name, qi in zip(self.robot.joint_names, self.inertial, strict=True):
             lines.append(f"Q_{name} = ∂S/∂q̈_{name} = {sp.sstr(qi)}")
         lines.append("")
@@ -156,9 +154,10 @@ def derive(robot: SerialRobot, *, expand: bool | None = None, _dry: bool = False
     slowly for long chains; the tests check both agree.
 
     ``expand=True`` multiplies S out (and removes sin² + cos² pairs) so that its coefficients read
-    as in eq. (4); ``False`` keeps the nested form the recursion builds, which is as exact, compiles
-    just as well and is much faster for long chains. ``None`` expands when S is small
-    (:data:`EXPAND_LIMIT` operations).
+    as in eq. (4). ``False`` records the recursion as a tape of assignments, one symbol per vector
+    component per link (``GibbsAppell.tape``), in terms of which S and Q_i are short; it is as exact,
+    and derives and compiles a 6-joint chain in under a second. ``None`` expands when S is small
+    (:data:`EXPAND_LIMIT` operations, chains of up to three joints).
     """
     names = robot.joint_names
     q = tuple(sp.Symbol(f"q_{nm}", real=True) for nm in names)
