@@ -57,3 +57,16 @@ def test_mass_matrix_matches_pinocchio() -> None:
     m_pin = pin.crba(model, data, pinocchio_q(model, q))
     m_pin = np.triu(m_pin) + np.triu(m_pin, 1).T
     assert np.allclose(robot.mass_matrix(q), m_pin, rtol=1e-10, atol=1e-12)
+
+
+def test_blocks_of_states_join_seamlessly() -> None:
+    # more states than one block (8192): the blocked evaluation equals state-by-state Pinocchio
+    urdf, _ = random_urdf(11, n_moving=4)
+    robot = parse_urdf(urdf)
+    model, data = _pin_model(urdf, robot.gravity)
+    rng = np.random.default_rng(11)
+    q, qd, qdd = (rng.uniform(-2, 2, (9000, 4)) for _ in range(3))
+    ours = robot.inverse_dynamics(q, qd, qdd)
+    for k in (0, 8191, 8192, 8999):
+        ref = pin.rnea(model, data, pinocchio_q(model, q[k]), qd[k], qdd[k])
+        assert np.max(np.abs(ours[k] - ref)) <= 1e-9 * max(1.0, np.max(np.abs(ref)))

@@ -278,10 +278,8 @@ class SerialRobot:
             if not jt.revolute:
                 t = t + np.outer(o_rot @ k, qi)
             # acceleration of the point of L at the joint origin, in L coordinates
-            if jt.revolute:  # t is constant: the cross products are matrix products
-                a_pt = a - _skew(o_t) @ e + _w_w(w, o_t)
-            else:
-                a_pt = a + _cross(e, t) + _cross(w, _cross(w, t))
+            # (for a revolute joint t is constant, and the cross products are matrix products)
+            a_pt = a - _skew(o_t) @ e + _w_w(w, o_t) if jt.revolute else a + _cross(e, t) + _cross(w, _cross(w, t))
             # into joint coordinates: Rᵀ v = Mᵀ(Oᵀ v)
             if _is_identity(o_rot):
                 w_j, e_j, a_j = w, e, a_pt
