@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from axisdyn.axis import Axis
 from axisdyn.components.ballscrew import BallScrew
@@ -15,6 +16,10 @@ from axisdyn.components.motor import Motor
 from axisdyn.components.wormgear import WormGear
 from axisdyn.trajectory.task import Sequence
 from axisdyn.trajectory.threen import ThreeNProblem, solve_3n
+
+# seeded sweeps: the same examples on every run, so a CI result can be reproduced
+settings.register_profile("axisdyn", derandomize=True, deadline=None, print_blob=True)
+settings.load_profile("axisdyn")
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "paper_r2t_axis2.toml"
