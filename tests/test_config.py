@@ -100,3 +100,39 @@ def test_lever_arm_required_with_guide_friction(tmp_path: Path) -> None:
     cfg.write_text(text)
     with pytest.raises(ConfigError, match=r"guides\.lever_arm: missing required key"):
         load_config(cfg)
+
+
+def test_parsed_quantities_are_remembered(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from axisdyn.config import units
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(units, "_PARSED", units._ParsedQuantities())
+    assert units.to_si("12.5 mm", "m") == pytest.approx(0.0125)
+    units._PARSED.save()
+    # a new process (fresh memo) finds it on disk and never asks pint
+    monkeypatch.setattr(units, "_PARSED", units._ParsedQuantities())
+
+    def no_pint(value: str, unit: str) -> float:
+        raise AssertionError("pint was asked again")
+
+    monkeypatch.setattr(units, "_parse", no_pint)
+    assert units.to_si("12.5 mm", "m") == pytest.approx(0.0125)
+    # errors are not remembered: a wrong dimension is still reported
+    monkeypatch.undo()
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    with pytest.raises(ValueError, match="expected a quantity in m"):
+        units.to_si("3 kg", "m")
+
+
+def test_corrupt_or_disabled_unit_memo(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from axisdyn.config import units
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    memo = units._ParsedQuantities()
+    assert memo.path is not None
+    memo.path.parent.mkdir(parents=True)
+    memo.path.write_text("{not json")
+    monkeypatch.setattr(units, "_PARSED", memo)
+    assert units.to_si("2 in", "m") == pytest.approx(0.0508)
+    monkeypatch.setenv("AXISDYN_UNIT_CACHE", "0")
+    assert units._ParsedQuantities().path is None

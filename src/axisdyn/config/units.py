@@ -5,8 +5,12 @@ pint is imported only when a string has to be parsed, so configs of plain number
 
 from __future__ import annotations
 
+import atexit
+import json
+import os
 from collections.abc import Callable
 from functools import cache
+from pathlib import Path
 from typing import Any
 
 
@@ -18,6 +22,68 @@ def _registry() -> Any:
         return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
     except Exception:  # an unwritable cache folder must not stop a run
         return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+
+
+class _ParsedQuantities:
+    """pint's conversions of quantity strings, kept on disk between runs.
+
+    Importing pint and building its registry costs about 0.2 s, as much as the rest of a run; a
+    conversion is a pure function of the string, the target unit and pint's version, so each one is
+    parsed by pint once and looked up afterwards. ``AXISDYN_UNIT_CACHE=0`` turns this off.
+    """
+
+    def __init__(self) -> None:
+        self.values: dict[str, float] | None = None
+        self.dirty = False
+
+    @property
+    def path(self) -> Path | None:
+        if os.environ.get("AXISDYN_UNIT_CACHE", "1") == "0":
+            return None
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            pint_version = version("pint")
+        except PackageNotFoundError:
+            return None
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+        return base / "axisdyn" / f"quantities-pint-{pint_version}.json"
+
+    def _load(self) -> dict[str, float]:
+        if self.values is None:
+            self.values = {}
+            path = self.path
+            if path is not None:
+                try:
+                    data = json.loads(path.read_text(encoding="utf-8"))
+                    self.values = {str(k): float(v) for k, v in data.items()}
+                except (OSError, ValueError, AttributeError):
+                    self.values = {}
+        return self.values
+
+    def get(self, text: str, unit: str) -> float | None:
+        return self._load().get(f"{unit}\x00{text}")
+
+    def put(self, text: str, unit: str, value: float) -> None:
+        self._load()[f"{unit}\x00{text}"] = value
+        if not self.dirty:
+            self.dirty = True
+            atexit.register(self.save)
+
+    def save(self) -> None:
+        path = self.path
+        if path is None or self.values is None:
+            return
+        try:  # write-then-rename: a concurrent run never reads half a file
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+            tmp.write_text(json.dumps(self.values), encoding="utf-8")
+            tmp.replace(path)
+        except OSError:
+            pass
+
+
+_PARSED = _ParsedQuantities()
 
 
 def _describe(value: object) -> str:
@@ -44,6 +110,16 @@ def to_si(value: object, unit: str) -> float:
         )
     if isinstance(value, int | float):
         return float(value)
+    known = _PARSED.get(value, unit)
+    if known is not None:
+        return known
+    result = _parse(value, unit)
+    _PARSED.put(value, unit, result)
+    return result
+
+
+def _parse(value: str, unit: str) -> float:
+    """``value`` in ``unit`` by pint."""
     ureg = _registry()
     import pint
 
