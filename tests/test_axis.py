@@ -234,3 +234,14 @@ def test_no_transverse_load_gives_purely_dynamic_laws(sequences: tuple[Sequence,
         assert all(law.static == 0.0 for law in laws)
         # the guide friction raises A by the factor 1/(1 − μ K_s/d) on the screw's share
         assert laws[0].guide_friction == ("moment+" if seq.name == "+x" else "moment-")
+
+
+def test_vertical_axis_energy_books_include_potential_energy(sequences: tuple[Sequence, Sequence]) -> None:
+    # rest to rest on a vertical axis: motor energy = dissipated + m g Δh (the kinetic energy returns to zero)
+    axis = make_axis(inclination=math.pi / 2)
+    for seq in sequences:
+        res = axis.simulate(seq.sample(100))
+        s = res.summary()
+        dh = float(res.motion.q[-1] - res.motion.q[0])
+        assert s["energy"] == pytest.approx(sum(s["energy_dissipated"].values()) + 3.6824 * 9.80665 * dh, rel=1e-9)
+        assert s["energy_returned"] >= 0.0 and s["energy_drawn"] >= 0.0

@@ -269,7 +269,7 @@ class AxisResult:
             "peak_motor_power": float(p[int(np.argmax(np.abs(p)))]),
             "energy": self.integral(p),
             "energy_drawn": self.integral(np.maximum(p, 0.0)),
-            "energy_returned": -self.integral(np.minimum(p, 0.0)),
+            "energy_returned": 0.0 - self.integral(np.minimum(p, 0.0)),  # 0.0 − x: never −0.0
             "energy_dissipated": losses,
             "torque_law": [law.as_dict() for law in self.torque_laws()],
         }
