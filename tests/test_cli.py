@@ -76,6 +76,9 @@ def test_summary_json_shape(paper_run: Path) -> None:
     driving = next(law for law in seq["torque_law"] if law["phase"] == "driving")
     assert driving["dynamic"] == pytest.approx(0.04719029335, rel=1e-9)  # eq. (33), calibrated rotor inertia
     assert set(driving) >= {"phase", "dynamic", "static"}
+    # the duty cycle: 9 → 38.5 s, one dwell at q = 0.25 m; a horizontal axis holds with no torque
+    assert s["cycle"]["cycle_time"] == 29.5 and s["cycle"]["dwell_time"] == 23.5
+    assert s["cycle"]["dwells"][0]["holding_torque"] == 0.0
 
 
 def test_table2_markdown(paper_run: Path) -> None:

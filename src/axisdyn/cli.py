@@ -94,6 +94,12 @@ def _print_summary(project: Any, summary: dict[str, Any], out_dir: Path | None) 
             stages = ", ".join(f"{k} {v}" for k, v in law["stages"].items())
             laws.add_row(s["name"], law["phase"], f"{law['dynamic']:.10g}", f"{law['static']:.6g}", stages, spans)
     console.print(laws)
+    c = summary["cycle"]
+    console.print(
+        f"Cycle: {c['cycle_time']:g} s ({c['moving_time']:g} s moving, {c['dwell_time']:g} s dwell); "
+        f"RMS motor torque over the cycle {c['rms_motor_torque']:.6g} N·m; "
+        f"largest holding torque {c['max_holding_torque']:.6g} N·m"
+    )
     if out_dir is not None:
         console.print(f"outputs written to {out_dir}/")
 

@@ -67,6 +67,9 @@ def build_summary(project: Project, results: list[AxisResult]) -> dict[str, Any]
         entry["knots"] = knots
         entry["peak_velocity"] = {"t": t_peak, "qd": v_peak}
         sequences.append(entry)
+    from axisdyn.duty import duty_cycle
+
+    cycle = duty_cycle(project.task, results, project.config.task.cycle_time).summary()
     summary: dict[str, Any] = _clean(
         {
             "name": project.name,
@@ -74,6 +77,7 @@ def build_summary(project: Project, results: list[AxisResult]) -> dict[str, Any]
             "axis": project.axis.describe(),
             "units": "SI: m, s, N, N·m, rad, W, J",
             "sequences": sequences,
+            "cycle": cycle,
         }
     )
     return summary

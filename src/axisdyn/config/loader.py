@@ -188,7 +188,13 @@ def build(cfg: AxisConfig, source: str = "<config>") -> Project:
         raise ConfigError([f"output.samples_per_segment: must be an even number >= 2, got {out.samples_per_segment}"])
     if not 20 <= out.dpi <= 600:
         raise ConfigError([f"output.dpi: must be in [20, 600], got {out.dpi}"])
-    return Project(config=cfg, axis=axis, task=build_task(cfg.task.sequences), source=source)
+    task = build_task(cfg.task.sequences)
+    span = task.sequences[-1].trajectory.t_end - task.sequences[0].trajectory.t_start
+    if cfg.task.cycle_time is not None and not cfg.task.cycle_time >= span:
+        raise ConfigError(
+            [f"task.cycle_time: must be >= {span:g} s (the span of the sequences), got {cfg.task.cycle_time:g}"]
+        )
+    return Project(config=cfg, axis=axis, task=task, source=source)
 
 
 def _robot_load(spec: RobotLoadSpec, base: Path) -> Any:

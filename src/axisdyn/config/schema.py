@@ -146,6 +146,7 @@ class TaskSpec(Section):
     """[task]."""
 
     sequences: list[SequenceSpec] = Field(min_length=1, description="strokes in time order")
+    cycle_time: Time | None = Field(None, description="duration of one cycle from the first sequence's start [s]")
 
 
 class OutputSpec(Section):
