@@ -126,6 +126,58 @@ def run(
 
 
 @app.command()
+def compare(
+    config: ConfigArg,
+    overrides: SetOpt = None,
+    accel_fraction: Annotated[float, typer.Option(help="Share of the move spent accelerating (≤ 0.5).")] = 1 / 3,
+    jerk_fraction: Annotated[float, typer.Option(help="S-curve: share of each acceleration phase under jerk.")] = 0.5,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Run every sequence's move under the 3n, trapezoidal and S-curve laws (same end points, same time)
+    and tabulate peak torque, RMS torque, peak power and energy."""
+    import json
+
+    project = _load(config, overrides)
+    from axisdyn.compare import compare_laws
+    from axisdyn.errors import TrajectoryError
+
+    try:
+        rows = compare_laws(project, accel_fraction, jerk_fraction)
+    except TrajectoryError as exc:
+        _fail([f"--{(exc.field or 'accel_fraction').replace('_', '-')}: {exc}"])
+    if as_json:
+        typer.echo(json.dumps(rows, indent=2))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title="Motion laws: same end points, same time")
+    for col in (
+        "sequence",
+        "law",
+        "peak q̈ [m/s²]",
+        "peak torque [N·m]",
+        "RMS torque [N·m]",
+        "peak power [W]",
+        "energy drawn [J]",
+        "net energy [J]",
+    ):
+        table.add_column(col, justify="right")
+    for r in rows:
+        table.add_row(
+            r["sequence"],
+            r["law"],
+            f"{r['peak_acceleration']:.5g}",
+            f"{r['peak_motor_torque']:.6g}",
+            f"{r['rms_motor_torque']:.6g}",
+            f"{r['peak_motor_power']:.5g}",
+            f"{r['energy_drawn']:.5g}",
+            f"{r['energy']:.5g}",
+        )
+    Console(width=140).print(table)
+
+
+@app.command()
 def check(config: ConfigArg, overrides: SetOpt = None) -> None:
     """Validate a config and print the derived constants of its chain (ratios, efficiencies, locking)."""
     import json

@@ -57,19 +57,38 @@ class Sequence:
     name: str
     trajectory: Trajectory
 
-    def sample_times(self, samples_per_segment: int) -> FloatArray:
-        """Uniform samples on every segment; every knot appears exactly once, exactly."""
+    def _grid(self, samples_per_segment: int) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.intp]]:
+        """Sample times, which of them take the left limit, and the index of each segment's first
+        and last sample. Every knot appears exactly; where q̈ jumps it appears twice (left and right
+        limit), so that integrals over each segment use that segment's own values."""
         knots = self.trajectory.knot_times
-        parts = [np.linspace(knots[m], knots[m + 1], samples_per_segment + 1)[:-1] for m in range(len(knots) - 1)]
-        parts.append(knots[-1:])
-        return np.concatenate(parts)
+        jumps = self.trajectory.acceleration_jumps
+        times, left, breaks = [], [], []
+        n_seg = len(knots) - 1
+        for m in range(n_seg):
+            seg = np.linspace(knots[m], knots[m + 1], samples_per_segment + 1)
+            keep_end = m == n_seg - 1 or bool(jumps[m])
+            breaks.append(sum(len(x) for x in times))
+            times.append(seg if keep_end else seg[:-1])
+            flags = np.zeros(len(times[-1]), dtype=bool)
+            if keep_end:
+                flags[-1] = True
+            left.append(flags)
+            if keep_end:
+                breaks.append(breaks[-1] + len(seg) - 1)
+        t = np.concatenate(times)
+        return t, np.concatenate(left), np.array(sorted({*breaks, t.size - 1}), dtype=np.intp)
+
+    def sample_times(self, samples_per_segment: int) -> FloatArray:
+        """Uniform samples on every segment; every knot appears exactly (twice where q̈ jumps)."""
+        return self._grid(samples_per_segment)[0]
 
     def sample(self, samples_per_segment: int) -> MotionSamples:
-        t = self.sample_times(samples_per_segment)
+        t, from_left, knot_index = self._grid(samples_per_segment)
         q, qd, qdd, jerk = self.trajectory.at_time(t)
-        from_left = np.zeros(t.shape, dtype=bool)
-        from_left[-1] = True
-        knot_index = np.arange(0, t.size, samples_per_segment)
+        if from_left[:-1].any():  # left limits at acceleration jumps
+            ql, qdl, qddl, jl = self.trajectory.at_time(t[from_left], side="left")
+            q[from_left], qd[from_left], qdd[from_left], jerk[from_left] = ql, qdl, qddl, jl
         return MotionSamples(t, q, qd, qdd, jerk, motion_direction(qd, qdd, jerk, from_left), knot_index)
 
 

@@ -144,11 +144,21 @@ class Trajectory:
         v.append(sum((k * c * last.duration ** (k - 1) for k, c in enumerate(last.local) if k), Fraction(0)))
         return tuple(v)
 
-    def at_time(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    @property
+    def acceleration_jumps(self) -> NDArray[np.bool_]:
+        """Per interior knot: does q̈ jump there (a trapezoidal law does; 3n and double S do not)?"""
+        c = self._coef
+        h = np.diff(self._knots)
+        left = 2.0 * c[:-1, 2] + 6.0 * c[:-1, 3] * h[:-1]
+        right = 2.0 * c[1:, 2]
+        return np.asarray(np.abs(left - right) > 1e-12 * (1.0 + np.abs(left) + np.abs(right)))
+
+    def at_time(self, t: ArrayLike, side: str = "right") -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """q, q̇, q̈ and jerk at times ``t`` [s], any shape (a scalar gives 0-d arrays).
 
-        At an interior knot the jerk is the following segment's (it is piecewise constant);
-        at the last knot, the last segment's.
+        At an interior knot the values are the following segment's (``side="right"``) or the
+        preceding one's (``side="left"``); they differ only where q̈ or the jerk jumps. At the last
+        knot, the last segment's.
 
         Raises
         ------
@@ -161,7 +171,9 @@ class Trajectory:
                 f"{self.name}: times must lie in [{self._knots[0]:g}, {self._knots[-1]:g}] s, "
                 f"got [{t.min():g}, {t.max():g}]"
             )
-        idx = np.clip(np.searchsorted(self._knots, t, side="right") - 1, 0, len(self.segments) - 1)
+        idx = np.clip(
+            np.searchsorted(self._knots, t, side="left" if side == "left" else "right") - 1, 0, len(self.segments) - 1
+        )
         u = t - self._knots[idx]
         c0, c1, c2, c3 = (self._coef[idx, k] for k in range(4))
         q = ((c3 * u + c2) * u + c1) * u + c0

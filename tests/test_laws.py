@@ -1,0 +1,121 @@
+"""Trapezoidal and double-S motion laws: closed-form durations, limits, and the law comparison."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from axisdyn.compare import compare_laws, law_sequences
+from axisdyn.config.loader import load_config
+from axisdyn.errors import TrajectoryError
+from axisdyn.trajectory.laws import double_s_in_time, double_s_with_limits, trapezoid_in_time, trapezoid_with_limits
+
+from .conftest import EXAMPLE, paper_sequences
+from .test_cli import axisdyn
+
+
+def _profile(tr):  # type: ignore[no-untyped-def]
+    t = np.linspace(tr.t_start, tr.t_end, 4001)
+    return t, *tr.at_time(t)
+
+
+def test_double_s_textbook_example() -> None:
+    # Biagiotti & Melchiorri (2008) §3.4: h = 10, v_max = 5, a_max = 10, j_max = 30:
+    # T_j = a/j = 1/3 s, T_a = T_j + v/a = 0.8333 s, T_v = h/v − T_a = 1.1667 s, T = 2T_a + T_v = 2.8333 s
+    tr = double_s_with_limits(0.0, 10.0, 0.0, 5.0, 10.0, 30.0)
+    assert tr.t_end == pytest.approx(2 * (1 / 3 + 0.5) + (2 - (1 / 3 + 0.5)), rel=1e-12)
+    assert tr.knot_times.tolist() == pytest.approx([0, 1 / 3, 0.5, 5 / 6, 2.0, 7 / 3, 2.5, 17 / 6], rel=1e-12)
+    _, q, v, a, j = _profile(tr)
+    assert q[-1] == pytest.approx(10.0, rel=1e-12) and v[-1] == pytest.approx(0, abs=1e-12)
+    assert np.max(v) == pytest.approx(5.0, rel=1e-12) and np.max(np.abs(a)) == pytest.approx(10.0, rel=1e-12)
+    assert np.max(np.abs(j)) == pytest.approx(30.0, rel=1e-12)
+
+
+def test_double_s_short_moves() -> None:
+    # v_max not reached: T_a = (a²/j + √(a⁴/j² + 4 h a)) / (2a) (zero end velocities) = 0.5 s here
+    h, v, a, j = 2.0, 5.0, 10.0, 100.0
+    tr = double_s_with_limits(0.0, h, 0.0, v, a, j)
+    ta = (a**2 / j + math.sqrt(a**4 / j**2 + 4 * h * a)) / (2 * a)
+    assert tr.t_end == pytest.approx(2 * ta, rel=1e-12)
+    # neither reached: T_j = (h / 2j)^(1/3), T = 4 T_j
+    h = 0.01
+    tr = double_s_with_limits(0.0, h, 0.0, v, a, j)
+    assert tr.t_end == pytest.approx(4 * (h / (2 * j)) ** (1 / 3), rel=1e-12)
+    assert float(tr.knot_positions[-1]) == pytest.approx(h, rel=1e-12)
+
+
+def test_trapezoid_closed_forms() -> None:
+    tr = trapezoid_with_limits(0.0, 2.0, 1.0, 1.0, 2.0)  # T = h/v + v/a = 2.5 s
+    assert tr.t_end - tr.t_start == pytest.approx(2.5, rel=1e-12)
+    tr = trapezoid_with_limits(0.0, 0.1, 0.0, 1.0, 2.0)  # triangular: T = 2√(h/a)
+    assert tr.t_end == pytest.approx(2 * math.sqrt(0.05), rel=1e-12)
+    tr = trapezoid_in_time(0.125, 0.25, 9.0, 3.0)  # T_a = 1 s: v = 1.5 h/T = 0.0625 m/s
+    _, q, v, _, _ = _profile(tr)
+    assert np.max(v) == pytest.approx(0.0625, rel=1e-12) and q[-1] == pytest.approx(0.25, rel=1e-14)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    h=st.floats(-5, 5).filter(lambda x: abs(x) > 1e-3),
+    v=st.floats(0.05, 5),
+    a=st.floats(0.05, 20),
+    j=st.floats(0.1, 200),
+)
+def test_limits_are_respected_and_the_target_reached(h: float, v: float, a: float, j: float) -> None:
+    for tr, lim in (
+        (double_s_with_limits(1.0, 1.0 + h, 0.0, v, a, j), (v, a, j)),
+        (trapezoid_with_limits(1.0, 1.0 + h, 0.0, v, a), (v, a, None)),
+    ):
+        _, q, qd, qdd, jerk = _profile(tr)
+        assert q[-1] == pytest.approx(1.0 + h, rel=1e-9, abs=1e-12)
+        assert abs(qd[-1]) <= 1e-9 * v
+        if lim[2] is not None:  # the S-curve also ends at zero acceleration (the trapezoid jumps to it)
+            assert abs(qdd[-1]) <= 1e-9 * a + 1e-12
+        assert np.max(np.abs(qd)) <= v * (1 + 1e-9)
+        assert np.max(np.abs(qdd)) <= a * (1 + 1e-9)
+        if lim[2] is not None:
+            assert np.max(np.abs(jerk)) <= j * (1 + 1e-9)
+            assert np.all(np.sign(qd[1:-1]) * np.sign(h) >= 0)  # no overshoot
+
+
+def test_in_time_laws_share_end_points_and_duration() -> None:
+    seq = paper_sequences()[0]
+    laws = law_sequences(seq, 1 / 3, 1 / 2)
+    for s in laws.values():
+        tr = s.trajectory
+        assert (tr.t_start, tr.t_end) == (9.0, 12.0)
+        assert float(tr.knot_positions[-1]) == pytest.approx(0.25, rel=1e-14)
+    with pytest.raises(TrajectoryError, match=r"must be <= 0\.5"):
+        double_s_in_time(0, 1, 0, 1, accel_fraction=0.6)
+
+
+def test_compare_closed_form_on_a_frictionless_axis() -> None:
+    # torque = A q̈: the trapezoid in the same 3 s (T_a = 1 s) needs half the 3n peak acceleration,
+    # and ∫q̈² dt = 2·(1/16)²·1 = 1/128 against the 3n law's 1/64: RMS ratio √½
+    project = load_config(EXAMPLE, ["guides.friction=0", "ballscrew.friction=0", "worm_gear.friction=0"])
+    rows = {(r["sequence"], r["law"]): r for r in compare_laws(project)}
+    three, trap = rows[("+x", "3n")], rows[("+x", "trapezoid")]
+    assert trap["peak_motor_torque"] / three["peak_motor_torque"] == pytest.approx(0.5, rel=1e-9)
+    assert trap["rms_motor_torque"] / three["rms_motor_torque"] == pytest.approx(math.sqrt(0.5), rel=1e-9)
+    assert trap["energy"] == pytest.approx(0.0, abs=1e-12)  # frictionless, rest to rest
+
+
+def test_compare_3n_row_is_the_run() -> None:
+    project = load_config(EXAMPLE)
+    row = next(r for r in compare_laws(project) if r["law"] == "3n" and r["sequence"] == "+x")
+    run = project.axis.simulate(project.task.sequences[0].sample(100)).summary()
+    assert row["duration"] == 3.0
+    assert row["peak_motor_torque"] == run["peak_motor_torque"]
+    assert row["rms_motor_torque"] == run["rms_motor_torque"]
+
+
+def test_compare_cli() -> None:
+    r = axisdyn("compare", str(EXAMPLE), "--json")
+    assert r.returncode == 0, r.stderr
+    assert '"law": "s-curve"' in r.stdout
+    r = axisdyn("compare", str(EXAMPLE), "--accel-fraction", "0.7")
+    assert r.returncode == 2 and "must be <= 0.5" in r.stderr and "Traceback" not in r.stderr
