@@ -63,7 +63,9 @@ class Sequence:
         limit), so that integrals over each segment use that segment's own values."""
         knots = self.trajectory.knot_times
         jumps = self.trajectory.acceleration_jumps
-        times, left, breaks = [], [], []
+        times: list[FloatArray] = []
+        left: list[NDArray[np.bool_]] = []
+        breaks: list[int] = []
         n_seg = len(knots) - 1
         for m in range(n_seg):
             seg = np.linspace(knots[m], knots[m + 1], samples_per_segment + 1)
