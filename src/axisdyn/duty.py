@@ -53,10 +53,11 @@ class DutyCycle:
         return float(np.sqrt((moving + holding) / self.cycle_time))
 
     def summary(self) -> dict[str, Any]:
-        peak = max((r.summary()["peak_motor_torque"] for r in self.results), key=abs)
+        per_sequence = [r.summary() for r in self.results]
+        peak = max((s["peak_motor_torque"] for s in per_sequence), key=abs)
         holding = max((d.torque for d in self.dwells), key=abs, default=0.0)
-        drawn = sum(r.summary()["energy_drawn"] for r in self.results)
-        returned = sum(r.summary()["energy_returned"] for r in self.results)
+        drawn = sum(s["energy_drawn"] for s in per_sequence)
+        returned = sum(s["energy_returned"] for s in per_sequence)
         moving_time = sum(r.duration for r in self.results)
         return {
             "cycle_time": self.cycle_time,
