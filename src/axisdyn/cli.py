@@ -100,6 +100,20 @@ def _print_summary(project: Any, summary: dict[str, Any], out_dir: Path | None) 
         f"RMS motor torque over the cycle {c['rms_motor_torque']:.6g} N·m; "
         f"largest holding torque {c['max_holding_torque']:.6g} N·m"
     )
+    if "motor_check" in c:
+        mc = c["motor_check"]
+        checks = Table(title=f"Motor check: {mc['motor']} — {'PASS' if mc['passed'] else 'FAIL'}")
+        for col in ("check", "value", "limit", "margin", "verdict"):
+            checks.add_column(col, justify="right")
+        for ch in mc["checks"]:
+            checks.add_row(
+                ch["check"],
+                f"{ch['value']:.5g} {ch['unit']}",
+                f"{ch['limit']:.5g} {ch['unit']}",
+                f"{100 * ch['margin']:+.1f} %",
+                "pass" if ch["passed"] else "[red]FAIL[/red]",
+            )
+        console.print(checks)
     if out_dir is not None:
         console.print(f"outputs written to {out_dir}/")
 
@@ -175,6 +189,53 @@ def compare(
             f"{r['energy']:.5g}",
         )
     Console(width=140).print(table)
+
+
+@app.command()
+def size(
+    config: ConfigArg,
+    catalogue: Annotated[Path, typer.Option(help="TOML file of [[motors]] with the keys of [motor].")],
+    overrides: SetOpt = None,
+) -> None:
+    """Try every motor of a catalogue on the axis and its duty cycle (each with its own rotor inertia)
+    and rank those that pass, smallest rated torque first."""
+    import dataclasses
+
+    from axisdyn.config.loader import ConfigError, load_catalogue
+
+    project = _load(config, overrides)
+    try:
+        motors = load_catalogue(catalogue)
+    except ConfigError as exc:
+        _fail(exc.problems)
+    from rich.console import Console
+    from rich.table import Table
+
+    from axisdyn.duty import duty_cycle
+    from axisdyn.sizing import check_motor
+
+    rows = []
+    for motor, limit in motors:
+        axis = dataclasses.replace(project.axis, motor=motor)
+        n = project.config.output.samples_per_segment
+        results = [axis.simulate(s.sample(n)) for s in project.task.sequences]
+        checks = check_motor(duty_cycle(project.task, results, project.config.task.cycle_time), motor, limit)
+        failed = [c.name for c in checks if not c.passed]
+        rows.append((not failed, motor.rated_torque or float("inf"), motor, checks, failed))
+    rows.sort(key=lambda r: (not r[0], r[1]))
+    table = Table(title=f"Motors for {project.name} (values illustrative unless your catalogue says otherwise)")
+    for col in ("rank", "motor", "verdict", "smallest margin", "failed checks"):
+        table.add_column(col)
+    for k, (ok, _, motor, checks, failed) in enumerate(rows, start=1):
+        worst = min(checks, key=lambda c: c.margin) if checks else None
+        table.add_row(
+            str(k) if ok else "-",
+            motor.name,
+            "pass" if ok else "[red]fail[/red]",
+            f"{100 * worst.margin:+.1f} % ({worst.name})" if worst else "-",
+            ", ".join(failed),
+        )
+    Console(width=150).print(table)
 
 
 @app.command()

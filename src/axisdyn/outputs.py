@@ -69,7 +69,19 @@ def build_summary(project: Project, results: list[AxisResult]) -> dict[str, Any]
         sequences.append(entry)
     from axisdyn.duty import duty_cycle
 
-    cycle = duty_cycle(project.task, results, project.config.task.cycle_time).summary()
+    duty = duty_cycle(project.task, results, project.config.task.cycle_time)
+    cycle = duty.summary()
+    motor = project.axis.motor
+    if any(getattr(motor, k) is not None for k in ("rated_torque", "peak_torque", "max_speed", "envelope")):
+        from axisdyn.sizing import check_motor, copper_loss
+
+        checks = check_motor(duty, motor, project.config.motor.inertia_ratio_limit)
+        cycle["motor_check"] = {
+            "motor": motor.name,
+            "checks": [c.as_dict() for c in checks],
+            "passed": all(c.passed for c in checks),
+            "copper_loss": copper_loss(duty, motor),
+        }
     summary: dict[str, Any] = _clean(
         {
             "name": project.name,

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 from pydantic import ValidationError
 
 from axisdyn.config.overrides import OverrideError, apply_override
-from axisdyn.config.schema import AxisConfig, RobotLoadSpec, SequenceSpec
+from axisdyn.config.schema import AxisConfig, MotorSpec, RobotLoadSpec, SequenceSpec
 from axisdyn.errors import ParameterError, TrajectoryError
 
 T = TypeVar("T")
@@ -110,7 +110,6 @@ def build(cfg: AxisConfig, source: str = "<config>") -> Project:
     from axisdyn.components.gearbox import Coupling, Gearbox
     from axisdyn.components.guides import LinearGuides
     from axisdyn.components.load import AxialLoad
-    from axisdyn.components.motor import Motor
     from axisdyn.components.wormgear import WormGear
     from axisdyn.formulas.inertia import disc_inertia
 
@@ -180,7 +179,7 @@ def build(cfg: AxisConfig, source: str = "<config>") -> Project:
         gears.append(_build("gearbox", Gearbox, **gb.model_dump()))
     if (cp := cfg.coupling) is not None:
         gears.append(_build("coupling", Coupling, inertia=cp.inertia))
-    motor = _build("motor", Motor, rotor_inertia=cfg.motor.rotor_inertia)
+    motor = build_motor(cfg.motor, "motor")
     axis = _build("", Axis, load=load, guides=guides, screw=screw, gears=tuple(gears), motor=motor)
 
     out = cfg.output
@@ -195,6 +194,29 @@ def build(cfg: AxisConfig, source: str = "<config>") -> Project:
             [f"task.cycle_time: must be >= {span:g} s (the span of the sequences), got {cfg.task.cycle_time:g}"]
         )
     return Project(config=cfg, axis=axis, task=task, source=source)
+
+
+def build_motor(spec: MotorSpec, where: str) -> Any:
+    from axisdyn.components.motor import Motor
+
+    values = spec.model_dump(exclude={"inertia_ratio_limit"})
+    if values["envelope"] is not None:
+        values["envelope"] = tuple((float(a), float(b)) for a, b in values["envelope"])
+    if not spec.inertia_ratio_limit > 0:
+        raise ConfigError([f"{where}.inertia_ratio_limit: must be > 0, got {spec.inertia_ratio_limit:g}"])
+    return _build(where, Motor, **values)
+
+
+def load_catalogue(path: str | Path) -> list[tuple[Any, float]]:
+    """(Motor, inertia ratio limit) for every motor of a catalogue file."""
+    from axisdyn.config.schema import CatalogueSpec
+
+    data = read_toml(path)
+    try:
+        cat = CatalogueSpec.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError([f"{path}: {line}" for line in _format_validation(exc)]) from None
+    return [(build_motor(m, f"motors.{k}"), m.inertia_ratio_limit) for k, m in enumerate(cat.motors)]
 
 
 def _robot_load(spec: RobotLoadSpec, base: Path) -> Any:

@@ -124,10 +124,32 @@ class CouplingSpec(Section):
     inertia: Inertia = Field(0.0, description="[kg·m²]")
 
 
-class MotorSpec(Section):
-    """[motor]."""
+AngularSpeed = Annotated[float, BeforeValidator(quantity("rad/s"))]
+TorqueConstant = Annotated[float, BeforeValidator(quantity("N*m/A"))]
+Resistance = Annotated[float, BeforeValidator(quantity("ohm"))]
 
+
+class MotorSpec(Section):
+    """[motor]: rotor inertia for the dynamics; ratings, when given, are checked over the duty cycle."""
+
+    name: str = Field("motor", description="label")
     rotor_inertia: Inertia = Field(0.0, description="[kg·m²]")
+    rated_torque: Moment | None = Field(None, description="continuous torque [N·m]")
+    peak_torque: Moment | None = Field(None, description="peak torque [N·m]")
+    rated_speed: AngularSpeed | None = Field(None, description="[rad/s] ('3000 rpm' works)")
+    max_speed: AngularSpeed | None = Field(None, description="[rad/s]")
+    envelope: list[tuple[AngularSpeed, Moment]] | None = Field(None, description="[[speed, torque], ...] from 0")
+    torque_constant: TorqueConstant | None = Field(None, description="k_t [N·m/A]")
+    winding_resistance: Resistance | None = Field(None, description="R [Ω]")
+    inertia_ratio_limit: Ratio = Field(10.0, description="largest load/rotor inertia ratio accepted")
+
+
+class CatalogueSpec(Section):
+    """A motor catalogue file: [[motors]] tables with the keys of [motor]."""
+
+    name: str = "catalogue"
+    note: str = ""
+    motors: list[MotorSpec] = Field(min_length=1)
 
 
 class SequenceSpec(Section):
